@@ -1,0 +1,50 @@
+"""excavator: dynamics of the manipulator of a mini hydraulic excavator in load condition.
+
+A reproduction of the paper *Dynamic modelling of the manipulator of a mini-hydraulic
+excavator in load condition*: a URDF built from one parameter file, inverse dynamics by
+Pinocchio's RNEA and CRBA, and the hydraulic cylinder forces of eq. 19 through analytic
+cylinder-length Jacobians, the bucket's six-bar linkage included.
+
+>>> import excavator
+>>> model = excavator.load_model()              # the paper's machine, SAE J296 load
+>>> op = excavator.move_operation(model)         # eq. 33, 301 samples over 3 s
+>>> op.force.shape
+(301, 4)
+"""
+
+from .description import urdf_text
+from .dynamics import coriolis_matrix, gravity_torques, inverse_dynamics, mass_matrix
+from .errors import ExcavatorError, ParameterError, ReachError, SingularPoseError
+from .hydraulics import (
+    CYLINDERS,
+    cylinder_forces,
+    cylinder_lengths,
+    extension_rates,
+    pin_points,
+)
+from .kinematics import (
+    MOVE_PERIOD,
+    PathSamples,
+    inverse_kinematics,
+    joint_rates,
+    link_poses,
+    move_path,
+    point3_jacobian,
+    point_positions,
+)
+from .model import ExcavatorModel, load_model, payload_mass
+from .operation import Operation, analyse, move_operation
+from .parameters import Parameters, default_parameter_file, load_parameters
+from .payload import BucketLoad, bucket_load
+
+__all__ = [
+    "CYLINDERS", "MOVE_PERIOD", "BucketLoad", "ExcavatorError", "ExcavatorModel", "Operation",
+    "ParameterError", "Parameters", "PathSamples", "ReachError", "SingularPoseError",
+    "analyse", "bucket_load", "coriolis_matrix", "cylinder_forces", "cylinder_lengths",
+    "default_parameter_file", "extension_rates", "gravity_torques", "inverse_dynamics",
+    "inverse_kinematics", "joint_rates", "link_poses", "load_model", "load_parameters",
+    "mass_matrix", "move_operation", "move_path", "payload_mass", "pin_points",
+    "point3_jacobian", "point_positions", "urdf_text",
+]
+
+__version__ = "0.1.0"

@@ -1,0 +1,193 @@
+"""The command line: ``excavator forces | urdf | payload``.
+
+Data goes to stdout (or ``--output FILE``, written atomically), messages to stderr. Bad input
+gets one line on stderr and exit status 2. Heavy modules are imported only by the
+subcommand that needs them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+import tempfile
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+__all__ = ["main"]
+
+EXIT_BAD_INPUT = 2
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports a usage error in one line."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        raise _UsageError(f"{self.prog}: error: {message}")
+
+
+class _UsageError(Exception):
+    pass
+
+
+def _number(check: Callable[[float], bool], what: str) -> Callable[[str], float]:
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+        if not (math.isfinite(value) and check(value)):
+            raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}")
+        return value
+    parse.__name__ = what
+    return parse
+
+
+_positive = _number(lambda x: x > 0, "a positive number")
+_non_negative = _number(lambda x: x >= 0, "a non-negative number")
+
+
+def _samples(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 2:
+        raise argparse.ArgumentTypeError(f"must be at least 2, got {value}")
+    return value
+
+
+def _machine_options() -> argparse.ArgumentParser:
+    common = _Parser(add_help=False)
+    common.add_argument("--params", metavar="FILE", type=Path,
+                        help="parameter file (default: the paper's machine)")
+    load = common.add_mutually_exclusive_group()
+    load.add_argument("--payload", choices=("sae", "cece", "none"), default="sae",
+                      help="bucket load: SAE J296 or CECE heaped soil, or none (default: sae)")
+    load.add_argument("--payload-mass", metavar="KG", type=_non_negative,
+                      help="payload mass in kg, instead of a rated load")
+    common.add_argument("--soil-density", metavar="KG_M3", type=_positive,
+                        help="soil density for the rated load (default: the file's, 1200)")
+    return common
+
+
+def _output_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--output", metavar="FILE", type=Path,
+                        help="write to FILE (atomically) instead of stdout")
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="excavator", description=(
+        "Dynamics of a mini hydraulic excavator's manipulator: joint torques by RNEA and "
+        "hydraulic cylinder forces for the loaded move operation."))
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    machine = _machine_options()
+    forces = sub.add_parser("forces", parents=[machine],
+                            help="cylinder-force table of the loaded move operation")
+    forces.add_argument("--samples", metavar="N", type=_samples, default=301,
+                        help="samples from 0 to the duration, both ends included (default: 301)")
+    forces.add_argument("--duration", metavar="S", type=_positive, default=3.0,
+                        help="duration in s (default: 3, one period of the path)")
+    forces.add_argument("--format", choices=("table", "csv", "json", "markdown"),
+                        default="table", help="output format (default: table)")
+    _output_option(forces)
+    urdf = sub.add_parser("urdf", parents=[machine], help="the URDF used for the forces")
+    _output_option(urdf)
+    payload = sub.add_parser("payload", help="rated bucket load (eqs. 30-31)")
+    payload.add_argument("--params", metavar="FILE", type=Path,
+                         help="parameter file (default: the paper's machine)")
+    payload.add_argument("--standard", choices=("sae", "cece"), default="sae",
+                         help="SAE J296 (1:1 repose) or CECE (1:2 repose) (default: sae)")
+    payload.add_argument("--soil-density", metavar="KG_M3", type=_positive,
+                         help="soil density (default: the file's, 1200 kg/m^3)")
+    payload.add_argument("--format", choices=("table", "json"), default="table")
+    _output_option(payload)
+    return parser
+
+
+def _model(args: argparse.Namespace):
+    from .model import load_model
+
+    load = args.payload if args.payload_mass is None else args.payload_mass
+    return load_model(args.params, load, args.soil_density)
+
+
+def _forces(args: argparse.Namespace) -> str:
+    from .operation import move_operation
+    from .tables import format_operation
+
+    model = _model(args)
+    op = move_operation(model, args.samples, args.duration)
+    title = (f"Loaded move operation (eq. 33): {args.samples} samples over {args.duration:g} s, "
+             f"payload {model.payload_mass:.2f} kg, {model.params.path.name}")
+    return format_operation(op, args.format, title)
+
+
+def _urdf(args: argparse.Namespace) -> str:
+    return _model(args).urdf
+
+
+def _payload(args: argparse.Namespace) -> str:
+    import json
+
+    from .parameters import load_parameters
+    from .payload import bucket_load
+
+    load = bucket_load(load_parameters(args.params), args.standard, args.soil_density)
+    if args.format == "json":
+        return json.dumps(load.as_dict(), indent=1) + "\n"
+    name = {"sae": "SAE J296 (1:1 repose)", "cece": "CECE (1:2 repose)"}[load.standard]
+    return (f"Bucket load by {name}, soil {load.soil_density:g} kg/m^3\n"
+            f"  struck volume V_s (eq. 30)  {load.struck_volume:.4f} m^3\n"
+            f"  excess volume V_e (eq. 31)  {load.excess_volume:.4f} m^3\n"
+            f"  heaped volume V_h           {load.heaped_volume:.4f} m^3\n"
+            f"  mass m_C                    {load.mass:.2f} kg\n")
+
+
+_COMMANDS = {"forces": _forces, "urdf": _urdf, "payload": _payload}
+
+
+def write_atomically(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file in the same folder, then rename.
+
+    A failure leaves no partial file and leaves any existing file as it was.
+    """
+    folder = path.resolve().parent
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as out:
+            out.write(text)
+            out.flush()
+            os.fsync(out.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    try:
+        args = _parser().parse_args(argv)
+        text = _COMMANDS[args.command](args)
+        if args.output is None:
+            sys.stdout.write(text)
+        else:
+            write_atomically(args.output, text)
+    except _UsageError as error:
+        print(error, file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except BrokenPipeError:  # the reader (head, less) stopped early: not an error
+        sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - silences the flush at exit
+        return 0
+    except (ValueError, OSError) as error:
+        print(f"excavator: error: {_one_line(error)}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    return 0
+
+
+def _one_line(error: BaseException) -> str:
+    if isinstance(error, OSError) and error.filename:
+        return f"{error.filename}: {error.strerror}"
+    return " ".join(str(error).split())

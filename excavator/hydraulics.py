@@ -1,0 +1,210 @@
+"""Hydraulic layer: cylinder lengths (eqs. 20-29), their Jacobian and forces (eq. 19).
+
+Cylinders 1-4 are swing, boom, stick and bucket; cylinder k depends on joint k only, so the
+length Jacobian is diagonal: ``dl_dq[:, k] = d l_k / d theta_k`` (m/rad). A positive force
+pushes, extending its cylinder. The bucket cylinder drives the bucket through the six-bar
+linkage: stick, bucket, links B1-H4 and B2-H4, and the cylinder C4-H4 (eqs. 26-29).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .errors import ParameterError, SingularPoseError
+from .kinematics import link_poses
+from .parameters import JOINT_NAMES, Parameters
+
+__all__ = [
+    "CYLINDERS", "DEAD_CENTRE_TOLERANCE", "check_geometry", "cylinder_forces",
+    "cylinder_lengths", "extension_rates", "pin_points",
+]
+
+CYLINDERS = JOINT_NAMES
+"""Cylinder k acts on joint k: swing, boom, stick, bucket."""
+
+DEAD_CENTRE_TOLERANCE = 1e-6
+"""|dl/dq| (m/rad) below which a cylinder cannot hold a pose: dead centre or toggle."""
+
+
+def _triangle(a: float, b: float, alpha: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Law of cosines: side opposite ``alpha`` (m) and its derivative in alpha (m/rad)."""
+    length = np.sqrt(a**2 + b**2 - 2 * a * b * np.cos(alpha))
+    return length, a * b * np.sin(alpha) / length
+
+
+def _six_bar(c: dict[str, float], theta4: np.ndarray) -> dict[str, np.ndarray]:
+    """The bucket linkage of eqs. 26-29 with derivatives in theta4 by the chain rule.
+
+    Returns gamma_C, l_B1B2 and the angle B2-B1-H4 (for drawing), alpha_C, and the cylinder
+    length ``length`` with ``dl_dq`` (m/rad). ``closes`` is False where the links B1-H4 and
+    B2-H4 cannot meet (acos of eq. 28 out of [-1, 1]).
+    """
+    l3b1, l3b2, e, f, l_c4b1 = (c["l_3B1"], c["l_3B2"], c["l_B1H4"], c["l_B2H4"], c["l_C4B1"])
+    gamma = np.pi - theta4 - (c["delta_C1"] + c["delta_C2"])  # eq. 26, d gamma/d theta4 = -1
+    m, dm_dgamma = _triangle(l3b2, l3b1, gamma)  # eq. 27
+    dm = -dm_dgamma
+    u = (f**2 - m**2 - e**2) / (2 * m * e)
+    du = (-(f**2 - e**2) / (2 * e * m**2) - 1 / (2 * e)) * dm
+    w = l3b2 * np.sin(gamma) / m
+    dw = l3b2 * (-np.cos(gamma) * m - np.sin(gamma) * dm) / m**2
+    closes = np.abs(u) < 1
+    u_in = np.where(closes, u, 0.0)
+    alpha = np.arccos(u_in) - np.arcsin(w) - c["delta_C3"]  # eq. 28
+    dalpha = -du / np.sqrt(1 - u_in**2) - dw / np.sqrt(1 - w**2)
+    length, dl_dalpha = _triangle(l_c4b1, e, alpha)  # eq. 29
+    return {"gamma": gamma, "l_B1B2": m, "angle_B2B1H4": np.pi - np.arccos(u_in),
+            "alpha": alpha, "length": length, "dl_dq": dl_dalpha * dalpha, "closes": closes}
+
+
+def _lengths(params: Parameters, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Lengths (N, 4) in m, dl_k/dq_k (N, 4) in m/rad, and where the six-bar closes (N,)."""
+    q = np.atleast_2d(np.asarray(q, dtype=float))
+    c = params.cylinders
+    sw, bm, st = c["swing"], c["boom"], c["stick"]
+    alpha_ba = q[:, 0] + sw["delta_BA"]  # eq. 20
+    alpha_l = np.pi / 2 + q[:, 1] - (bm["delta_L1"] - bm["delta_L2"])  # eq. 22
+    alpha_br = np.pi - q[:, 2] - (st["delta_BR1"] + st["delta_BR2"])  # eq. 24
+    l1, j1 = _triangle(sw["l_0C1"], sw["l_0H1"], alpha_ba)  # eq. 21
+    l2, j2 = _triangle(bm["l_1H2"], bm["l_1C2"], alpha_l)  # eq. 23
+    l3, j3 = _triangle(st["l_2C3"], st["l_2H3"], alpha_br)  # eq. 25
+    bucket = _six_bar(c["bucket"], q[:, 3])
+    length = np.stack([l1, l2, l3, bucket["length"]], axis=-1)
+    dl_dq = np.stack([j1, j2, -j3, bucket["dl_dq"]], axis=-1)
+    return length, dl_dq, bucket["closes"]
+
+
+def _require_assembly(closes: np.ndarray, q: np.ndarray) -> None:
+    if not closes.all():
+        i = int(np.argmin(closes))
+        raise SingularPoseError(
+            f"sample {i}: the bucket's six-bar linkage cannot close at bucket angle "
+            f"{np.degrees(q[i, 3]):.2f} deg")
+
+
+def cylinder_lengths(params: Parameters, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Pin-to-pin lengths l_k (m) and their derivatives dl_k/dq_k (m/rad), each (N, 4).
+
+    Eqs. 20-29; the derivatives are analytic, through eqs. 26-28 for the six-bar.
+    Raises SingularPoseError where the six-bar cannot assemble.
+    """
+    q = np.atleast_2d(q)
+    length, dl_dq, closes = _lengths(params, q)
+    _require_assembly(closes, q)
+    return length, dl_dq
+
+
+def extension_rates(dl_dq: np.ndarray, qd: np.ndarray) -> np.ndarray:
+    """Cylinder extension rates dl_k/dt = dl_k/dq_k * qd_k (m/s), shape (N, 4)."""
+    return dl_dq * qd
+
+
+def cylinder_forces(tau: np.ndarray, dl_dq: np.ndarray) -> np.ndarray:
+    """Cylinder forces F_k = tau_k / (dl_k/dq_k) (N), eq. 19; positive pushes.
+
+    Raises SingularPoseError at a dead centre or linkage toggle (|dl/dq| below
+    DEAD_CENTRE_TOLERANCE), naming the cylinder and the sample, instead of returning inf.
+    """
+    bad = np.abs(dl_dq) < DEAD_CENTRE_TOLERANCE
+    if bad.any():
+        i, k = map(int, np.argwhere(bad)[0])
+        raise SingularPoseError(
+            f"sample {i}: the {CYLINDERS[k]} cylinder is at a dead centre "
+            f"(dl/dq = {dl_dq[i, k]:.3g} m/rad) and cannot hold a torque")
+    return tau / dl_dq
+
+
+def check_geometry(params: Parameters, samples: int = 2001) -> None:
+    """Raise ParameterError unless every cylinder can act over its joint's whole range.
+
+    Over the joint limits, the six-bar must close (eq. 28) and no cylinder may pass a dead
+    centre (dl/dq must keep one sign, away from zero).
+    """
+    s = np.linspace(0.0, 1.0, samples)[:, None]
+    q = params.lower_limits + s * (params.upper_limits - params.lower_limits)
+    _, dl_dq, closes = _lengths(params, q)
+    where = f"{params.path}: "
+    if not closes.all():
+        i = int(np.argmin(closes))
+        raise ParameterError(
+            f"{where}cylinders.bucket: the six-bar linkage cannot close at bucket angle "
+            f"{np.degrees(q[i, 3]):.2f} deg, inside limits.bucket")
+    for k, name in enumerate(CYLINDERS):
+        sign = np.sign(dl_dq[:, k])
+        if (np.abs(dl_dq[:, k]) < DEAD_CENTRE_TOLERANCE).any() or (sign != sign[0]).any():
+            i = int(np.argmax((sign != sign[0]) | (np.abs(dl_dq[:, k]) < DEAD_CENTRE_TOLERANCE)))
+            raise ParameterError(
+                f"{where}cylinders.{name}: dead centre at {name} angle "
+                f"{np.degrees(q[i, k]):.2f} deg, inside limits.{name}")
+
+
+def _dir(angle: np.ndarray | float) -> np.ndarray:
+    """Unit vectors (..., 3) in a link's xy plane at ``angle`` from its x axis."""
+    angle = np.asarray(angle, dtype=float)
+    return np.stack([np.cos(angle), np.sin(angle), np.zeros_like(angle)], axis=-1)
+
+
+def _azimuth(angle: float) -> np.ndarray:
+    """Unit vector in the horizontal xz plane at ``angle`` about y from x (towards -z)."""
+    return np.array([np.cos(angle), 0.0, -np.sin(angle)])
+
+
+def _local_pins(params: Parameters, q: np.ndarray) -> dict[str, tuple[str, np.ndarray]]:
+    """Each pin point as (link it is fixed to, position (N, 3) in that link's frame)."""
+    n, c, d = len(q), params.cylinders, params.drawing
+    ones = np.ones((n, 1))
+    sw, bm, st, bk = c["swing"], c["boom"], c["stick"], c["bucket"]
+    chain = params.chain
+    foot = chain["l_01"] * _dir(chain["delta_L3"])
+    azimuth_h1 = d["swing_H1"]
+    azimuth_c1 = azimuth_h1 - sw["delta_BA"]  # eq. 20: angle C1-0-H1 = theta1 + delta_BA
+    psi_c2 = d["boom_H2"] - np.pi / 2 + bm["delta_L1"] - bm["delta_L2"]  # eq. 22
+    phi_h3 = d["stick_C3"] - np.pi + st["delta_BR1"] + st["delta_BR2"]  # eq. 24
+    boom_tip = np.array([chain["l_12"], 0.0, 0.0])
+    tip = np.array([chain["l_23"], 0.0, 0.0])
+    b1 = tip + bk["l_3B1"] * _dir(np.pi - bk["delta_C1"])  # eq. 26: B1 on the stick
+    c4 = b1 + bk["l_C4B1"] * _dir(np.pi - bk["delta_C1"] - bk["delta_C3"])  # eq. 28
+    b2_stick = tip + bk["l_3B2"] * _dir(q[:, 3] + bk["delta_C2"])  # B2 in the stick frame
+    h4 = _h4(b1, b2_stick, bk["l_B1H4"], bk["l_B2H4"])
+    return {
+        "C1": ("inertial", ones * (sw["l_0C1"] * _azimuth(azimuth_c1))),
+        "H1": ("base", ones * (sw["l_0H1"] * _azimuth(azimuth_h1))),
+        "C2": ("base", ones * (foot + bm["l_1C2"] * _dir(psi_c2))),
+        "H2": ("boom", ones * (bm["l_1H2"] * _dir(d["boom_H2"]))),
+        "C3": ("boom", ones * (boom_tip + st["l_2C3"] * _dir(d["stick_C3"]))),
+        "H3": ("stick", ones * (st["l_2H3"] * _dir(phi_h3))),
+        "C4": ("stick", ones * c4),
+        "B1": ("stick", ones * b1),
+        "H4": ("stick", h4),
+        "B2": ("bucket", ones * (bk["l_3B2"] * _dir(bk["delta_C2"]))),
+    }
+
+
+def _h4(b1: np.ndarray, b2: np.ndarray, e: float, f: float) -> np.ndarray:
+    """Joint H4 of the six-bar from B1 and B2 (stick frame): where circles of radii e, f meet.
+
+    H4 is taken counter-clockwise of B1->B2 seen from B1, on the cylinder's side of the stick
+    (the assembly mode of eq. 28).
+    """
+    chord = b2 - b1
+    m = np.linalg.norm(chord, axis=-1)
+    angle = np.arctan2(chord[:, 1], chord[:, 0]) + np.arccos(
+        np.clip((m**2 + e**2 - f**2) / (2 * m * e), -1.0, 1.0))
+    return b1 + e * _dir(angle)
+
+
+def pin_points(params: Parameters, q: np.ndarray) -> dict[str, np.ndarray]:
+    """3-D positions (N, 3) in frame I (m) of every cylinder's two pins and the six-bar joints.
+
+    Cylinder k runs from C_k (its cap end) to H_k (its rod end); the six-bar adds B1 (link on
+    the stick), B2 (link on the bucket) and H4 (where the links meet the bucket cylinder's rod).
+    Placement on the bodies is an assumption for drawing (``drawing`` in the parameter file);
+    for every placement |C_k H_k| equals the length of eqs. 20-29.
+    """
+    q = np.atleast_2d(np.asarray(q, dtype=float))
+    poses = link_poses(params, q)
+    poses["inertial"] = (np.broadcast_to(np.eye(3), (len(q), 3, 3)), np.zeros((len(q), 3)))
+    out = {}
+    for name, (link, local) in _local_pins(params, q).items():
+        rotation, origin = poses[link]
+        out[name] = origin + np.einsum("nij,nj->ni", rotation, local)
+    return out

@@ -1,0 +1,239 @@
+"""Kinematics: the move path (eq. 33), its inverse kinematics (eqs. 34-39) and exact rates.
+
+Frames follow the paper: the inertial frame I is y-up (g = [0, -g, 0], eq. 16); frame 1 turns
+by theta1 about y; frames 2, 3, 4 turn by theta2, theta3, theta4 about their z axes, with x
+along the link from its joint to the next point. The URDF hangs frame I under a z-up world
+by ``WORLD_FROM_PAPER`` (REP 103, for viewers). Joint angles are the paper's, in rad.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .errors import ReachError
+from .parameters import JOINT_NAMES, Parameters
+
+if TYPE_CHECKING:
+    from .model import ExcavatorModel
+
+__all__ = [
+    "MOVE_PERIOD", "POINT_FRAMES", "WORLD_FROM_PAPER", "PathSamples", "inverse_kinematics",
+    "joint_rates", "link_poses", "move_path", "point3_drift", "point3_jacobian",
+    "point_positions",
+]
+
+WORLD_FROM_PAPER = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
+"""Rotation from the paper's y-up frame I to the z-up world: +90 deg about x."""
+
+POINT_FRAMES = ("point_0", "point_1", "point_2", "point_3", "point_4")
+"""URDF frames of the paper's points: joint centres 0-3 and the bucket tooth tip 4."""
+
+MOVE_PERIOD = 3.0
+"""Period of the move path of eq. 33 (s): x repeats every 1.5 s, z every 3 s."""
+
+BUCKET_PITCH = -np.pi
+"""theta2 + theta3 + theta4 during the move operation (rad), eq. 39: bucket kept level."""
+
+_X0, _Y0, _AMPLITUDE = 2.0, 0.76, 0.40  # eq. 33, m
+_OMEGA_X, _OMEGA_Z = 4 * np.pi / 3, 2 * np.pi / 3  # eq. 33, rad/s
+
+
+@dataclass(frozen=True)
+class PathSamples:
+    """Point 3 in frame I at times ``t`` (s): position (m), velocity (m/s), acceleration (m/s^2).
+
+    Arrays ``p``, ``pd``, ``pdd`` have shape (N, 3).
+    """
+
+    t: np.ndarray
+    p: np.ndarray
+    pd: np.ndarray
+    pdd: np.ndarray
+
+
+def move_path(t: np.ndarray) -> PathSamples:
+    """The move operation's path of point 3 (eq. 33) and its exact time derivatives.
+
+    x3 = 0.40 sin(4 pi t / 3) + 2, y3 = 0.76, z3 = 0.40 cos(2 pi t / 3), in m, t in s.
+    """
+    t = np.asarray(t, dtype=float)
+    sx, cx = np.sin(_OMEGA_X * t), np.cos(_OMEGA_X * t)
+    sz, cz = np.sin(_OMEGA_Z * t), np.cos(_OMEGA_Z * t)
+    zero, a = np.zeros_like(t), _AMPLITUDE
+    p = np.stack([a * sx + _X0, zero + _Y0, a * cz], axis=-1)
+    pd = np.stack([a * _OMEGA_X * cx, zero, -a * _OMEGA_Z * sz], axis=-1)
+    pdd = np.stack([-a * _OMEGA_X**2 * sx, zero, -a * _OMEGA_Z**2 * cz], axis=-1)
+    return PathSamples(t, p, pd, pdd)
+
+
+def _foot(params: Parameters) -> tuple[float, float]:
+    """Point 1 in frame 1's xy plane (m): l01 (cos dL3, sin dL3), eq. 34."""
+    c = params.chain
+    return c["l_01"] * np.cos(c["delta_L3"]), c["l_01"] * np.sin(c["delta_L3"])
+
+
+def inverse_kinematics(params: Parameters, p: np.ndarray,
+                       bucket_pitch: float = BUCKET_PITCH) -> np.ndarray:
+    """Joint angles (N, 4) in rad that put point 3 at ``p`` (N, 3) in frame I (eqs. 34-39).
+
+    The swing angle is point 3's azimuth, theta1 = -atan2(z3, x3): eq. 36 as printed,
+    -atan(z3 / y3), is a misprint (READING-NOTES). Elbow up, as in eqs. 37-38. The bucket
+    keeps theta2 + theta3 + theta4 = ``bucket_pitch`` (eq. 39: -pi). Raises ReachError
+    naming the first sample that is out of reach or outside the joint limits.
+    """
+    p = np.atleast_2d(np.asarray(p, dtype=float))
+    x3, y3, z3 = p[:, 0], p[:, 1], p[:, 2]
+    l12, l23 = params.chain["l_12"], params.chain["l_23"]
+    a, b = _foot(params)
+    theta1 = -np.arctan2(z3, x3)  # eq. 36, corrected
+    d = np.hypot(x3 - a * np.cos(theta1), -z3 - a * np.sin(theta1))  # eq. 34
+    r = np.hypot(d, y3 - b)  # eq. 35
+    _check_reach(p, np.hypot(x3, z3) - a, r, l12, l23)
+    theta2 = (np.arccos((l12**2 + r**2 - l23**2) / (2 * l12 * r))
+              + np.arcsin((y3 - b) / r))  # eq. 37
+    theta3 = np.arccos((l12**2 + l23**2 - r**2) / (2 * l12 * l23)) - np.pi  # eq. 38
+    theta4 = bucket_pitch - theta3 - theta2  # eq. 39
+    q = np.stack([theta1, theta2, theta3, theta4], axis=-1)
+    _check_limits(params, q)
+    return q
+
+
+def _check_reach(p: np.ndarray, ahead: np.ndarray, r: np.ndarray, l12: float,
+                 l23: float) -> None:
+    reasons = (
+        (~(ahead > 0), lambda i: "it is not ahead of the boom foot (point 1)"),
+        (~(r < l12 + l23), lambda i: f"it is {r[i]:.4f} m from point 1, beyond the "
+                                     f"stretched arm's {l12 + l23:.4f} m"),
+        (~(r > abs(l12 - l23)), lambda i: f"it is {r[i]:.4f} m from point 1, inside the "
+                                          f"folded arm's {abs(l12 - l23):.4f} m"),
+    )
+    for bad, why in reasons:
+        if bad.any():
+            i = int(np.argmax(bad))
+            raise ReachError(f"path sample {i}: point 3 at {np.round(p[i], 4).tolist()} m "
+                             f"is out of reach: {why(i)}")
+
+
+def _check_limits(params: Parameters, q: np.ndarray) -> None:
+    lower, upper = params.lower_limits, params.upper_limits
+    bad = (q < lower) | (q > upper)
+    if bad.any():
+        i, k = map(int, np.argwhere(bad)[0])
+        raise ReachError(
+            f"path sample {i}: {JOINT_NAMES[k]} angle {np.degrees(q[i, k]):.2f} deg is outside "
+            f"its limits [{np.degrees(lower[k]):.1f}, {np.degrees(upper[k]):.1f}] deg "
+            f"(limits are an assumption of {params.path.name})")
+
+
+def _planar(params: Parameters, q: np.ndarray):
+    """Point 3 in frame 1 as (rho, h) and their partials in theta2, theta3."""
+    l12, l23 = params.chain["l_12"], params.chain["l_23"]
+    a, b = _foot(params)
+    phi2, phi3 = q[:, 1], q[:, 1] + q[:, 2]
+    rho = a + l12 * np.cos(phi2) + l23 * np.cos(phi3)
+    h = b + l12 * np.sin(phi2) + l23 * np.sin(phi3)
+    rho_3, h_3 = -l23 * np.sin(phi3), l23 * np.cos(phi3)
+    rho_2, h_2 = -l12 * np.sin(phi2) + rho_3, l12 * np.cos(phi2) + h_3
+    return rho, h, (rho_2, rho_3), (h_2, h_3)
+
+
+def point3_jacobian(params: Parameters, q: np.ndarray) -> np.ndarray:
+    """d p3 / d(theta1, theta2, theta3), shape (N, 3, 3), in frame I (m/rad).
+
+    Point 3 = (rho cos theta1, h, -rho sin theta1), rho and h its reach and height in frame 1.
+    """
+    rho, _, (rho_2, rho_3), (h_2, h_3) = _planar(params, q)
+    c1, s1 = np.cos(q[:, 0]), np.sin(q[:, 0])
+    jac = np.empty((len(q), 3, 3))
+    jac[:, 0] = np.stack([-rho * s1, rho_2 * c1, rho_3 * c1], axis=-1)
+    jac[:, 1] = np.stack([np.zeros_like(rho), h_2, h_3], axis=-1)
+    jac[:, 2] = np.stack([-rho * c1, -rho_2 * s1, -rho_3 * s1], axis=-1)
+    return jac
+
+
+def point3_drift(params: Parameters, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+    """dJ/dt qd for point 3, shape (N, 3), in m/s^2: its acceleration when qdd = 0."""
+    l12, l23 = params.chain["l_12"], params.chain["l_23"]
+    rho, _, (rho_2, rho_3), _ = _planar(params, q)
+    phi2, phi3 = q[:, 1], q[:, 1] + q[:, 2]
+    w1, w2, w3 = qd[:, 0], qd[:, 1], qd[:, 1] + qd[:, 2]
+    rho_dot = rho_2 * qd[:, 1] + rho_3 * qd[:, 2]
+    rho_drift = -l12 * np.cos(phi2) * w2**2 - l23 * np.cos(phi3) * w3**2
+    h_drift = -l12 * np.sin(phi2) * w2**2 - l23 * np.sin(phi3) * w3**2
+    c1, s1 = np.cos(q[:, 0]), np.sin(q[:, 0])
+    return np.stack([
+        rho_drift * c1 - 2 * rho_dot * s1 * w1 - rho * c1 * w1**2,
+        h_drift,
+        -rho_drift * s1 - 2 * rho_dot * c1 * w1 + rho * s1 * w1**2,
+    ], axis=-1)
+
+
+def joint_rates(params: Parameters, q: np.ndarray, pd: np.ndarray,
+                pdd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Joint velocities (rad/s) and accelerations (rad/s^2), each (N, 4), from point 3's.
+
+    Exact: qd = J^-1 pd and qdd = J^-1 (pdd - dJ/dt qd), J the Jacobian of point 3 in
+    theta1..theta3; the bucket keeps its pitch (eq. 39), so qd4 = -qd2 - qd3, likewise qdd4.
+    """
+    jac = point3_jacobian(params, q)
+    if (bad := np.abs(np.linalg.det(jac)) < 1e-12).any():
+        i = int(np.argmax(bad))
+        raise ReachError(f"path sample {i}: the arm is singular there (stretched, folded, "
+                         "or point 3 on the swing axis)")
+    qd = np.empty_like(q)
+    qd[:, :3] = np.linalg.solve(jac, pd[..., None])[..., 0]
+    qd[:, 3] = -qd[:, 1] - qd[:, 2]
+    qdd = np.empty_like(q)
+    qdd[:, :3] = np.linalg.solve(jac, (pdd - point3_drift(params, q, qd))[..., None])[..., 0]
+    qdd[:, 3] = -qdd[:, 1] - qdd[:, 2]
+    return qd, qdd
+
+
+def _rotation_y(angle: np.ndarray) -> np.ndarray:
+    c, s, o, i = np.cos(angle), np.sin(angle), np.zeros_like(angle), np.ones_like(angle)
+    return np.stack([np.stack([c, o, s], -1), np.stack([o, i, o], -1),
+                     np.stack([-s, o, c], -1)], -2)
+
+
+def _rotation_z(angle: np.ndarray) -> np.ndarray:
+    c, s, o, i = np.cos(angle), np.sin(angle), np.zeros_like(angle), np.ones_like(angle)
+    return np.stack([np.stack([c, -s, o], -1), np.stack([s, c, o], -1),
+                     np.stack([o, o, i], -1)], -2)
+
+
+def link_poses(params: Parameters, q: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Rotation (N, 3, 3) and origin (N, 3) of frames 1-4 in frame I, by eqs. 1-3.
+
+    Keys are the links: base (frame 1), boom (2), stick (3), bucket (4). Computed with NumPy
+    over all samples, independently of Pinocchio.
+    """
+    q = np.atleast_2d(q)
+    a, b = _foot(params)
+    r1 = _rotation_y(q[:, 0])
+    poses = {"base": (r1, np.zeros((len(q), 3)))}
+    origin, phi = r1 @ np.array([a, b, 0.0]), np.zeros(len(q))
+    for k, (link, length) in enumerate(
+            (("boom", params.chain["l_12"]), ("stick", params.chain["l_23"]),
+             ("bucket", None)), start=1):
+        phi = phi + q[:, k]
+        rotation = r1 @ _rotation_z(phi)
+        poses[link] = (rotation, origin)
+        if length is not None:
+            origin = origin + rotation[:, :, 0] * length
+    return poses
+
+
+def point_positions(model: ExcavatorModel, q: np.ndarray) -> np.ndarray:
+    """Points 0-4 in frame I (m), shape (N, 5, 3), through Pinocchio's frame placements."""
+    import pinocchio as pin
+
+    q = np.atleast_2d(q)
+    ids = [model.model.getFrameId(name) for name in POINT_FRAMES]
+    out = np.empty((len(q), len(ids), 3))
+    for i, qi in enumerate(q):
+        pin.framesForwardKinematics(model.model, model.data, qi)
+        out[i] = [model.data.oMf[f].translation for f in ids]
+    return out @ WORLD_FROM_PAPER
