@@ -1,0 +1,58 @@
+"""Shared fixtures: the paper's machine with and without its load, and its move operation."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import yaml
+
+import excavator
+
+
+@pytest.fixture(scope="session")
+def params() -> excavator.Parameters:
+    return excavator.load_parameters()
+
+
+@pytest.fixture(scope="session")
+def loaded() -> excavator.ExcavatorModel:
+    return excavator.load_model(payload="sae")
+
+
+@pytest.fixture(scope="session")
+def unloaded() -> excavator.ExcavatorModel:
+    return excavator.load_model(payload="none")
+
+
+@pytest.fixture(scope="session")
+def move(loaded) -> excavator.Operation:
+    return excavator.move_operation(loaded)
+
+
+@pytest.fixture
+def rng() -> np.random.Generator:
+    return np.random.default_rng(20261213)
+
+
+@pytest.fixture
+def random_poses(params, rng) -> np.ndarray:
+    """200 poses drawn uniformly inside the joint limits (rad)."""
+    return rng.uniform(params.lower_limits, params.upper_limits, size=(200, 4))
+
+
+@pytest.fixture
+def edited_params(tmp_path) -> Callable[[Callable[[dict[str, Any]], None]], Path]:
+    """Write a copy of the paper's parameter file with one edit applied to its raw YAML."""
+
+    def write(edit: Callable[[dict[str, Any]], None]) -> Path:
+        raw = yaml.safe_load(excavator.default_parameter_file().read_text(encoding="utf-8"))
+        edit(raw)
+        path = tmp_path / "edited.yaml"
+        path.write_text(yaml.safe_dump(raw, allow_unicode=True), encoding="utf-8")
+        return path
+
+    return write
