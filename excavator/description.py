@@ -24,6 +24,7 @@ def urdf_text(params: Parameters, payload_mass: float = 0.0) -> str:
             f"payload mass must be a non-negative number of kg, got {payload_mass}")
     mappings = {"params": str(params.path.resolve()), "payload_mass": repr(float(payload_mass))}
     try:
-        return xacro.process_file(str(urdf_dir() / XACRO_FILE), mappings=mappings).toxml()
+        document = xacro.process_file(str(urdf_dir() / XACRO_FILE), mappings=mappings)
+        return document.toprettyxml(indent="  ")
     except (xacro.XacroException, OSError, KeyError, TypeError) as error:
         raise ExcavatorError(f"{params.path}: the xacro failed: {error}") from None

@@ -69,8 +69,8 @@ def test_yourdfpy_forward_kinematics_agrees_with_pinocchio(robot, loaded, random
         robot.update_cfg(dict(zip(["swing", "boom", "stick", "bucket"], q, strict=True)))
         pin.framesForwardKinematics(model, data, q)
         for name in ["base", "boom", "stick", "bucket", "payload", "point_4"]:
-            np.testing.assert_allclose(robot.get_transform(name, "world"),
-                                       data.oMf[model.getFrameId(name, pin.FrameType.BODY)].homogeneous,
+            frame = data.oMf[model.getFrameId(name, pin.FrameType.BODY)]
+            np.testing.assert_allclose(robot.get_transform(name, "world"), frame.homogeneous,
                                        atol=1e-12)
 
 

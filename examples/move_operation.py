@@ -1,0 +1,15 @@
+"""The paper's loaded move operation through the Python API: peak cylinder forces.
+
+Run: python examples/move_operation.py
+"""
+
+import numpy as np
+
+import excavator
+
+for payload in ("sae", "none"):
+    model = excavator.load_model(payload=payload)
+    op = excavator.move_operation(model, samples=301, duration=3.0)
+    peaks = np.abs(op.force).max(axis=0) / 1e3
+    print(f"payload {model.payload_mass:5.2f} kg, peak |F|: " + ", ".join(
+        f"{name} {peak:.2f} kN" for name, peak in zip(excavator.CYLINDERS, peaks, strict=True)))

@@ -1,0 +1,167 @@
+"""The command line: every subcommand and format, and one clear line for each bad input."""
+
+import csv
+import io
+import json
+import subprocess
+import sys
+from xml.etree import ElementTree
+
+import numpy as np
+import pytest
+
+import excavator
+from excavator.cli import main
+
+CSV_COLUMNS = ["t", *(f"{name}{k}" for name in ("q", "qd", "qdd", "tau", "length", "force")
+                      for k in (1, 2, 3, 4))]
+
+
+def run(capsys, *argv):
+    status = main(list(argv))
+    out, err = capsys.readouterr()
+    return status, out, err
+
+
+def test_forces_csv_is_the_move_operation_in_si(capsys, move):
+    status, out, err = run(capsys, "forces", "--format", "csv")
+    assert status == 0 and err == ""
+    rows = list(csv.reader(io.StringIO(out)))
+    assert rows[0][:25] == CSV_COLUMNS
+    values = np.array(rows[1:], dtype=float)
+    assert values.shape == (301, 25)
+    np.testing.assert_allclose(values[[0, -1], 0], [0.0, 3.0])
+    np.testing.assert_allclose(values[:, 21:25], move.force, rtol=1e-11)
+    np.testing.assert_allclose(values[:, 1:5], move.q, rtol=1e-11)
+
+
+def test_forces_json_has_the_csv_keys(capsys):
+    status, out, _ = run(capsys, "forces", "--format", "json", "--samples", "11",
+                         "--duration", "1.5", "--payload", "cece")
+    rows = json.loads(out)
+    assert status == 0 and len(rows) == 11
+    assert list(rows[0])[:25] == CSV_COLUMNS
+    assert rows[-1]["t"] == 1.5
+
+
+@pytest.mark.parametrize("fmt", ["table", "markdown"])
+def test_human_formats_name_cylinders_and_end_with_peaks(capsys, fmt, move):
+    status, out, _ = run(capsys, "forces", "--format", fmt)
+    assert status == 0
+    for name in ("swing", "boom", "stick", "bucket"):
+        assert f"{name} F [kN]" in out
+    summary = out[out.index("Peak cylinder forces"):]
+    boom_peak = move.force[:, 1].max() / 1e3
+    assert f"{boom_peak:.3f}" in summary
+    assert ("| ---:" in out or "|---:" in out) == (fmt == "markdown")
+
+
+def test_payload_options_change_the_forces(capsys):
+    def boom_peak(*extra):
+        _, out, _ = run(capsys, "forces", "--format", "json", "--samples", "31", *extra)
+        return max(row["force2"] for row in json.loads(out))
+
+    none, sae = boom_peak("--payload", "none"), boom_peak()
+    assert none < sae
+    assert boom_peak("--payload-mass", "0") == pytest.approx(none)
+    assert boom_peak("--soil-density", "1200") == pytest.approx(sae)
+    assert boom_peak("--soil-density", "1800") > sae
+
+
+def test_payload_command(capsys):
+    status, out, _ = run(capsys, "payload", "--format", "json")
+    load = json.loads(out)
+    assert status == 0
+    assert {"standard", "struck_volume", "excess_volume", "heaped_volume", "mass"} <= set(load)
+    assert load["mass"] == pytest.approx(86.78, abs=5e-3)
+    _, out, _ = run(capsys, "payload", "--standard", "cece", "--soil-density", "1000")
+    assert "CECE" in out and "61.73 kg" in out
+
+
+def test_urdf_command_prints_the_model_used(capsys, loaded):
+    status, out, _ = run(capsys, "urdf")
+    assert status == 0 and out == loaded.urdf
+    _, out, _ = run(capsys, "urdf", "--payload", "none")
+    payload = ElementTree.fromstring(out).find("link[@name='payload']")
+    assert payload is not None and payload.find("inertial") is None
+    loaded_payload = ElementTree.fromstring(loaded.urdf).find("link[@name='payload']")
+    assert float(loaded_payload.find("inertial/mass").get("value")) == loaded.payload_mass
+
+
+def test_output_file_is_written(capsys, tmp_path):
+    target = tmp_path / "forces.csv"
+    status, out, _ = run(capsys, "forces", "--format", "csv", "--output", str(target))
+    assert status == 0 and out == ""
+    assert target.read_text().startswith("t,q1,")
+    assert [p.name for p in tmp_path.iterdir()] == ["forces.csv"]
+
+
+def _unreachable(raw):
+    raw["chain"]["l_12"]["value"] = 0.8
+
+
+def _malformed(raw):
+    del raw["links"]["boom"]["mass"]
+
+
+BAD_INPUTS = [
+    (["forces", "--colour", "red"], "unrecognized arguments: --colour"),
+    (["forces", "--payload-mass", "-5"], "must be a non-negative number"),
+    (["forces", "--payload-mass", "nan"], "must be a non-negative number"),
+    (["forces", "--duration", "nan"], "must be a positive number"),
+    (["forces", "--samples", "1"], "must be at least 2"),
+    (["forces", "--format", "xml"], "invalid choice: 'xml'"),
+    (["forces", "--payload", "cece", "--payload-mass", "3"], "not allowed with argument"),
+    (["payload", "--soil-density", "-1"], "must be a positive number"),
+    (["forces", "--params", "{malformed}"], "links.boom.mass: missing key"),
+    (["forces", "--params", "{unreachable}"], "path sample 0: point 3"),
+    (["urdf", "--params", "{missing}"], "cannot read parameter file"),
+]
+
+
+@pytest.mark.parametrize(("argv", "message"), BAD_INPUTS, ids=[m for _, m in BAD_INPUTS])
+def test_bad_input_gives_one_line_and_no_output_file(capsys, tmp_path, edited_params, argv,
+                                                     message):
+    files = {"malformed": edited_params(_malformed) if "{malformed}" in argv else None,
+             "unreachable": edited_params(_unreachable) if "{unreachable}" in argv else None,
+             "missing": tmp_path / "absent.yaml"}
+    argv = [a.format(**files) for a in argv]
+    target = tmp_path / "out.txt"
+    target.write_text("keep me")
+    status, out, err = run(capsys, *argv, "--output", str(target))
+    assert status == 2
+    assert out == ""
+    assert err.count("\n") == 1 and message in err, err
+    assert target.read_text() == "keep me"
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
+        ["out.txt", *(["edited.yaml"] if "edited.yaml" in " ".join(argv) else [])])
+
+
+def test_failed_write_leaves_no_partial_file(capsys, tmp_path):
+    target = tmp_path / "missing-folder" / "forces.csv"
+    status, _, err = run(capsys, "forces", "--output", str(target))
+    assert status == 2 and err.count("\n") == 1
+    assert not target.parent.exists()
+
+
+def test_python_dash_m_and_console_script(tmp_path):
+    result = subprocess.run([sys.executable, "-m", "excavator", "forces", "--format", "csv",
+                             "--samples", "3"], capture_output=True, text=True, check=True)
+    assert result.stdout.splitlines()[0].startswith("t,q1,q2")
+    assert len(result.stdout.splitlines()) == 4 and result.stderr == ""
+    bad = subprocess.run([sys.executable, "-m", "excavator", "forces", "--samples", "x"],
+                         capture_output=True, text=True, check=False)
+    assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and bad.stdout == ""
+
+
+def test_forces_does_not_import_the_viewer_stack():
+    code = ("import sys; from excavator.cli import main; main(['forces', '--samples', '3', "
+            "'--format', 'csv']); bad = [m for m in ('meshcat', 'pinocchio.visualize', "
+            "'matplotlib', 'yourdfpy') if m in sys.modules]; sys.stderr.write(repr(bad))")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            check=True)
+    assert result.stderr == "[]"
+
+
+def test_api_errors_are_excavator_errors():
+    assert issubclass(excavator.ReachError, ValueError)
