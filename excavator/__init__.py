@@ -10,6 +10,7 @@ cylinder-length Jacobians, the bucket's six-bar linkage included.
 >>> op = excavator.move_operation(model)         # eq. 33, 301 samples over 3 s
 >>> op.force.shape
 (301, 4)
+>>> excavator.viewer.animate(model, op, html="move.html")  # doctest: +SKIP
 """
 
 from .description import urdf_text
@@ -48,3 +49,12 @@ __all__ = [
 ]
 
 __version__ = "0.1.0"
+
+
+def __getattr__(name: str):
+    """``excavator.viewer`` on first use: it is the only module that draws (meshcat)."""
+    if name == "viewer":
+        import importlib
+
+        return importlib.import_module(".viewer", __name__)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -1,4 +1,4 @@
-"""The command line: ``excavator forces | urdf | payload``.
+"""The command line: ``excavator forces | urdf | payload | play``.
 
 Data goes to stdout (or ``--output FILE``, written atomically), messages to stderr. Bad input
 gets one line on stderr and exit status 2. Heavy modules are imported only by the
@@ -11,9 +11,10 @@ import argparse
 import math
 import os
 import sys
-import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
+
+from .output import write_atomically
 
 __all__ = ["main"]
 
@@ -103,6 +104,18 @@ def _parser() -> argparse.ArgumentParser:
                          help="soil density (default: the file's, 1200 kg/m^3)")
     payload.add_argument("--format", choices=("table", "json"), default="table")
     _output_option(payload)
+    play = sub.add_parser("play", help="play the loaded move operation in the browser (meshcat)")
+    play.add_argument("--params", metavar="FILE", type=Path,
+                      help="parameter file (default: the paper's machine)")
+    play.add_argument("--payload", choices=("sae", "cece", "none"), default="sae",
+                      help="bucket load (default: sae)")
+    play.add_argument("--samples", metavar="N", type=_samples, default=301,
+                      help="frames over one period (default: 301)")
+    play.add_argument("--speed", metavar="X", type=_positive, default=1.0,
+                      help="playback speed, 1 = real time (default: 1)")
+    play.add_argument("--open", action="store_true", help="open the viewer in a browser")
+    play.add_argument("--html", metavar="FILE", type=Path,
+                      help="write a self-contained page (no server, no network) instead")
     return parser
 
 
@@ -145,25 +158,32 @@ def _payload(args: argparse.Namespace) -> str:
             f"  mass m_C                    {load.mass:.2f} kg\n")
 
 
-_COMMANDS = {"forces": _forces, "urdf": _urdf, "payload": _payload}
+def _play(args: argparse.Namespace) -> str:
+    import time
 
+    from .model import load_model
+    from .operation import move_operation
+    from .viewer import animate
 
-def write_atomically(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file in the same folder, then rename.
-
-    A failure leaves no partial file and leaves any existing file as it was.
-    """
-    folder = path.resolve().parent
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
+    model = load_model(args.params, args.payload)
+    op = move_operation(model, args.samples)
+    title = f"excavator: loaded move operation, payload {model.payload_mass:.2f} kg"
+    if args.html is not None:
+        animate(model, op, html=args.html, speed=args.speed, title=title)
+        print(f"excavator play: wrote {args.html}", file=sys.stderr)
+        return ""
+    vis = animate(model, op, speed=args.speed, title=title)
+    print(f"excavator play: viewer at {vis.url()} (Ctrl-C to stop)", file=sys.stderr, flush=True)
+    if args.open:
+        vis.open()
     try:
-        with os.fdopen(fd, "w", encoding="utf-8") as out:
-            out.write(text)
-            out.flush()
-            os.fsync(out.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+        while True:
+            time.sleep(3600)
+    except KeyboardInterrupt:
+        return ""
+
+
+_COMMANDS = {"forces": _forces, "urdf": _urdf, "payload": _payload, "play": _play}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -171,10 +191,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         args = _parser().parse_args(argv)
         text = _COMMANDS[args.command](args)
-        if args.output is None:
+        output = getattr(args, "output", None)
+        if output is None:
             sys.stdout.write(text)
         else:
-            write_atomically(args.output, text)
+            write_atomically(output, text)
     except _UsageError as error:
         print(error, file=sys.stderr)
         return EXIT_BAD_INPUT

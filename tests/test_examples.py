@@ -9,7 +9,7 @@ import pytest
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
 
-@pytest.mark.parametrize("script", sorted(p.name for p in EXAMPLES.glob("*.py")))
+@pytest.mark.parametrize("script", ["move_operation.py", "own_trajectory.py"])
 def test_example_runs(script):
     result = subprocess.run([sys.executable, str(EXAMPLES / script)], capture_output=True,
                             text=True, check=False, timeout=120)

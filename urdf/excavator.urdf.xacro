@@ -24,6 +24,7 @@
 
   <material name="machine_yellow"><color rgba="0.96 0.69 0.05 1"/></material>
   <material name="steel"><color rgba="0.25 0.25 0.27 1"/></material>
+  <material name="track"><color rgba="0.10 0.10 0.11 1"/></material>
   <material name="soil"><color rgba="0.45 0.30 0.16 1"/></material>
 
   <!-- Centre of mass at l_(i-1)CGi, alpha_i (Table 1), inertia about it (Table 2). The
@@ -74,12 +75,18 @@
     <child link="inertial"/>
     <origin xyz="0 0 0" rpy="${pi / 2} 0 0"/>
   </joint>
-  <!-- Frame I. The house behind the swing pin is drawing only: it is not a body of the model. -->
+  <!-- Frame I. The house behind the swing pin and the undercarriage below it are drawing
+       only: they are not bodies of the model. -->
   <link name="inertial">
     <visual>
       <origin xyz="-0.95 -0.05 0" rpy="0 0 0"/>
       <geometry><box size="1.5 0.5 1.3"/></geometry>
       <material name="steel"/>
+    </visual>
+    <visual>
+      <origin xyz="-0.85 -0.62 0" rpy="0 0 0"/>
+      <geometry><box size="1.7 0.56 1.4"/></geometry>
+      <material name="track"/>
     </visual>
   </link>
 
