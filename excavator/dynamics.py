@@ -28,7 +28,7 @@ def inverse_dynamics(model: ExcavatorModel, q: np.ndarray, qd: np.ndarray,
     q, qd, qdd = _batch(q), _batch(qd), _batch(qdd)
     tau = pin.rneaInParallel(model.threads, model.pool, np.asfortranarray(q.T),
                              np.asfortranarray(qd.T), np.asfortranarray(qdd.T))
-    return np.ascontiguousarray(tau.T)
+    return tau.T  # (N, 4), a view: no copy
 
 
 def mass_matrix(model: ExcavatorModel, q: np.ndarray) -> np.ndarray:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-__all__ = ["ExcavatorError", "ParameterError", "ReachError", "SingularPoseError"]
+__all__ = ["ExcavatorError", "ParameterError", "ReachError", "SampleError", "SingularPoseError"]
 
 
 class ExcavatorError(ValueError):
@@ -13,9 +13,25 @@ class ParameterError(ExcavatorError):
     """A parameter file is malformed: the message names the file, the field and the problem."""
 
 
-class ReachError(ExcavatorError):
-    """A point of a path is out of the arm's reach: the message names the sample and why."""
+class SampleError(ExcavatorError):
+    """A problem at one sample of a trajectory: ``sample`` is its index, ``reason`` the why."""
+
+    prefix = "sample"
+
+    def __init__(self, sample: int, reason: str) -> None:
+        self.sample, self.reason = sample, reason
+        super().__init__(f"{self.prefix} {sample}: {reason}")
+
+    def shifted(self, offset: int) -> SampleError:
+        """The same error for a trajectory of which this one's was a slice from ``offset``."""
+        return type(self)(self.sample + offset, self.reason)
 
 
-class SingularPoseError(ExcavatorError):
+class ReachError(SampleError):
+    """A point of a path is out of the arm's reach, or outside the joint limits."""
+
+    prefix = "path sample"
+
+
+class SingularPoseError(SampleError):
     """A cylinder cannot hold a pose: dead centre or linkage toggle (dl/dq = 0), or no assembly."""

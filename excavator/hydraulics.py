@@ -77,8 +77,8 @@ def _require_assembly(closes: np.ndarray, q: np.ndarray) -> None:
     if not closes.all():
         i = int(np.argmin(closes))
         raise SingularPoseError(
-            f"sample {i}: the bucket's six-bar linkage cannot close at bucket angle "
-            f"{np.degrees(q[i, 3]):.2f} deg")
+            i, f"the bucket's six-bar linkage cannot close at bucket angle "
+               f"{np.degrees(q[i, 3]):.2f} deg")
 
 
 def cylinder_lengths(params: Parameters, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -108,8 +108,8 @@ def cylinder_forces(tau: np.ndarray, dl_dq: np.ndarray) -> np.ndarray:
     if bad.any():
         i, k = map(int, np.argwhere(bad)[0])
         raise SingularPoseError(
-            f"sample {i}: the {CYLINDERS[k]} cylinder is at a dead centre "
-            f"(dl/dq = {dl_dq[i, k]:.3g} m/rad) and cannot hold a torque")
+            i, f"the {CYLINDERS[k]} cylinder is at a dead centre "
+               f"(dl/dq = {dl_dq[i, k]:.3g} m/rad) and cannot hold a torque")
     return tau / dl_dq
 
 

@@ -9,7 +9,7 @@ by ``WORLD_FROM_PAPER`` (REP 103, for viewers). Joint angles are the paper's, in
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
@@ -113,8 +113,8 @@ def _check_reach(p: np.ndarray, ahead: np.ndarray, r: np.ndarray, l12: float,
     for bad, why in reasons:
         if bad.any():
             i = int(np.argmax(bad))
-            raise ReachError(f"path sample {i}: point 3 at {np.round(p[i], 4).tolist()} m "
-                             f"is out of reach: {why(i)}")
+            raise ReachError(i, f"point 3 at {np.round(p[i], 4).tolist()} m is out of reach: "
+                                f"{why(i)}")
 
 
 def _check_limits(params: Parameters, q: np.ndarray) -> None:
@@ -123,21 +123,34 @@ def _check_limits(params: Parameters, q: np.ndarray) -> None:
     if bad.any():
         i, k = map(int, np.argwhere(bad)[0])
         raise ReachError(
-            f"path sample {i}: {JOINT_NAMES[k]} angle {np.degrees(q[i, k]):.2f} deg is outside "
+            i, f"{JOINT_NAMES[k]} angle {np.degrees(q[i, k]):.2f} deg is outside "
             f"its limits [{np.degrees(lower[k]):.1f}, {np.degrees(upper[k]):.1f}] deg "
             f"(limits are an assumption of {params.path.name})")
 
 
-def _planar(params: Parameters, q: np.ndarray):
-    """Point 3 in frame 1 as (rho, h) and their partials in theta2, theta3."""
+class _Arm(NamedTuple):
+    """Trigonometry of a batch of poses, computed once: swing (c1, s1), and point 3's reach
+    rho and height h in frame 1 with their partials in theta2 and theta3 (m/rad)."""
+
+    c1: np.ndarray
+    s1: np.ndarray
+    boom: tuple[np.ndarray, np.ndarray]  # l12 (cos theta2, sin theta2)
+    stick: tuple[np.ndarray, np.ndarray]  # l23 (cos(theta2 + theta3), sin(theta2 + theta3))
+    rho: np.ndarray
+    rho_2: np.ndarray
+    rho_3: np.ndarray
+    h_2: np.ndarray
+    h_3: np.ndarray
+
+
+def _arm(params: Parameters, q: np.ndarray) -> _Arm:
     l12, l23 = params.chain["l_12"], params.chain["l_23"]
-    a, b = _foot(params)
-    phi2, phi3 = q[:, 1], q[:, 1] + q[:, 2]
-    rho = a + l12 * np.cos(phi2) + l23 * np.cos(phi3)
-    h = b + l12 * np.sin(phi2) + l23 * np.sin(phi3)
-    rho_3, h_3 = -l23 * np.sin(phi3), l23 * np.cos(phi3)
-    rho_2, h_2 = -l12 * np.sin(phi2) + rho_3, l12 * np.cos(phi2) + h_3
-    return rho, h, (rho_2, rho_3), (h_2, h_3)
+    a, _ = _foot(params)
+    phi3 = q[:, 1] + q[:, 2]
+    boom = l12 * np.cos(q[:, 1]), l12 * np.sin(q[:, 1])
+    stick = l23 * np.cos(phi3), l23 * np.sin(phi3)
+    return _Arm(np.cos(q[:, 0]), np.sin(q[:, 0]), boom, stick, a + boom[0] + stick[0],
+                -boom[1] - stick[1], -stick[1], boom[0] + stick[0], stick[0])
 
 
 def point3_jacobian(params: Parameters, q: np.ndarray) -> np.ndarray:
@@ -145,30 +158,49 @@ def point3_jacobian(params: Parameters, q: np.ndarray) -> np.ndarray:
 
     Point 3 = (rho cos theta1, h, -rho sin theta1), rho and h its reach and height in frame 1.
     """
-    rho, _, (rho_2, rho_3), (h_2, h_3) = _planar(params, q)
-    c1, s1 = np.cos(q[:, 0]), np.sin(q[:, 0])
+    arm = _arm(params, q)
+    c1, s1 = arm.c1, arm.s1
     jac = np.empty((len(q), 3, 3))
-    jac[:, 0] = np.stack([-rho * s1, rho_2 * c1, rho_3 * c1], axis=-1)
-    jac[:, 1] = np.stack([np.zeros_like(rho), h_2, h_3], axis=-1)
-    jac[:, 2] = np.stack([-rho * c1, -rho_2 * s1, -rho_3 * s1], axis=-1)
+    jac[:, 0] = np.stack([-arm.rho * s1, arm.rho_2 * c1, arm.rho_3 * c1], axis=-1)
+    jac[:, 1] = np.stack([np.zeros_like(c1), arm.h_2, arm.h_3], axis=-1)
+    jac[:, 2] = np.stack([-arm.rho * c1, -arm.rho_2 * s1, -arm.rho_3 * s1], axis=-1)
     return jac
 
 
 def point3_drift(params: Parameters, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
     """dJ/dt qd for point 3, shape (N, 3), in m/s^2: its acceleration when qdd = 0."""
-    l12, l23 = params.chain["l_12"], params.chain["l_23"]
-    rho, _, (rho_2, rho_3), _ = _planar(params, q)
-    phi2, phi3 = q[:, 1], q[:, 1] + q[:, 2]
+    return _drift(_arm(params, q), qd)
+
+
+def _drift(arm: _Arm, qd: np.ndarray) -> np.ndarray:
     w1, w2, w3 = qd[:, 0], qd[:, 1], qd[:, 1] + qd[:, 2]
-    rho_dot = rho_2 * qd[:, 1] + rho_3 * qd[:, 2]
-    rho_drift = -l12 * np.cos(phi2) * w2**2 - l23 * np.cos(phi3) * w3**2
-    h_drift = -l12 * np.sin(phi2) * w2**2 - l23 * np.sin(phi3) * w3**2
-    c1, s1 = np.cos(q[:, 0]), np.sin(q[:, 0])
-    return np.stack([
-        rho_drift * c1 - 2 * rho_dot * s1 * w1 - rho * c1 * w1**2,
-        h_drift,
-        -rho_drift * s1 - 2 * rho_dot * c1 * w1 + rho * s1 * w1**2,
-    ], axis=-1)
+    rho_dot = arm.rho_2 * qd[:, 1] + arm.rho_3 * qd[:, 2]
+    w2_sq, w3_sq = w2 * w2, w3 * w3
+    rho_drift = -arm.boom[0] * w2_sq - arm.stick[0] * w3_sq
+    h_drift = -arm.boom[1] * w2_sq - arm.stick[1] * w3_sq
+    coriolis, centripetal = 2 * rho_dot * w1, arm.rho * w1 * w1
+    out = np.empty((len(qd), 3))
+    out[:, 0] = (rho_drift - centripetal) * arm.c1 - coriolis * arm.s1
+    out[:, 1] = h_drift
+    out[:, 2] = -(rho_drift - centripetal) * arm.s1 - coriolis * arm.c1
+    return out
+
+
+def _solve(arm: _Arm, b: np.ndarray) -> np.ndarray:
+    """x (N, 3) with J x = b, J the Jacobian of point 3, in closed form.
+
+    The columns of J are rho e_t, rho_2 e_r + h_2 e_y and rho_3 e_r + h_3 e_y, with e_r the
+    horizontal radial direction and e_t = d e_r / d theta1: so x1 = (b . e_t) / rho, and
+    (x2, x3) solve the planar 2x2 system in (e_r, e_y), whose determinant is
+    l12 l23 sin(theta3).
+    """
+    det = arm.rho_2 * arm.h_3 - arm.rho_3 * arm.h_2
+    radial = b[:, 0] * arm.c1 - b[:, 2] * arm.s1
+    out = np.empty((len(b), 3))
+    out[:, 0] = (-b[:, 0] * arm.s1 - b[:, 2] * arm.c1) / arm.rho
+    out[:, 1] = (radial * arm.h_3 - arm.rho_3 * b[:, 1]) / det
+    out[:, 2] = (arm.rho_2 * b[:, 1] - arm.h_2 * radial) / det
+    return out
 
 
 def joint_rates(params: Parameters, q: np.ndarray, pd: np.ndarray,
@@ -176,18 +208,20 @@ def joint_rates(params: Parameters, q: np.ndarray, pd: np.ndarray,
     """Joint velocities (rad/s) and accelerations (rad/s^2), each (N, 4), from point 3's.
 
     Exact: qd = J^-1 pd and qdd = J^-1 (pdd - dJ/dt qd), J the Jacobian of point 3 in
-    theta1..theta3; the bucket keeps its pitch (eq. 39), so qd4 = -qd2 - qd3, likewise qdd4.
+    theta1..theta3 (inverted in closed form); the bucket keeps its pitch (eq. 39), so
+    qd4 = -qd2 - qd3, likewise qdd4. Raises ReachError where J is singular.
     """
-    jac = point3_jacobian(params, q)
-    if (bad := np.abs(np.linalg.det(jac)) < 1e-12).any():
+    arm = _arm(params, q)
+    det = arm.rho_2 * arm.h_3 - arm.rho_3 * arm.h_2
+    if (bad := (np.abs(det) < 1e-9) | (np.abs(arm.rho) < 1e-9)).any():
         i = int(np.argmax(bad))
-        raise ReachError(f"path sample {i}: the arm is singular there (stretched, folded, "
-                         "or point 3 on the swing axis)")
+        raise ReachError(i, "the arm is singular there (stretched, folded, or point 3 on "
+                            "the swing axis)")
     qd = np.empty_like(q)
-    qd[:, :3] = np.linalg.solve(jac, pd[..., None])[..., 0]
+    qd[:, :3] = _solve(arm, pd)
     qd[:, 3] = -qd[:, 1] - qd[:, 2]
     qdd = np.empty_like(q)
-    qdd[:, :3] = np.linalg.solve(jac, (pdd - point3_drift(params, q, qd))[..., None])[..., 0]
+    qdd[:, :3] = _solve(arm, pdd - _drift(arm, qd))
     qdd[:, 3] = -qdd[:, 1] - qdd[:, 2]
     return qd, qdd
 

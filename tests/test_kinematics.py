@@ -100,3 +100,17 @@ def test_unreachable_point_names_sample_and_reason(params, point, reason):
     p = np.array([[2.0, 0.76, 0.0], point])
     with pytest.raises(excavator.ReachError, match=f"path sample 1: .*{reason}"):
         excavator.inverse_kinematics(params, p)
+
+
+def test_closed_form_inverse_of_the_point3_jacobian(params, random_poses, rng):
+    b = rng.normal(size=(len(random_poses), 3))
+    kin = excavator.kinematics
+    x = kin._solve(kin._arm(params, random_poses), b)
+    jac = excavator.point3_jacobian(params, random_poses)
+    np.testing.assert_allclose(np.einsum("nij,nj->ni", jac, x), b, atol=1e-10)
+
+
+def test_singular_arm_is_reported(params):
+    stretched = np.array([[0.0, 0.3, -1.0, -2.0], [0.0, 0.3, 0.0, -2.0]])
+    with pytest.raises(excavator.ReachError, match="path sample 1: the arm is singular"):
+        excavator.joint_rates(params, stretched, np.ones((2, 3)), np.ones((2, 3)))
