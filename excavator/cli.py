@@ -1,4 +1,4 @@
-"""The command line: ``excavator forces | urdf | payload | play``.
+"""The command line: ``excavator forces | urdf | payload | play | bench``.
 
 Data goes to stdout (or ``--output FILE``, written atomically), messages to stderr. Bad input
 gets one line on stderr and exit status 2. Heavy modules are imported only by the
@@ -14,6 +14,7 @@ import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
+from .dynamics import METHODS
 from .output import write_atomically
 
 __all__ = ["main"]
@@ -92,6 +93,9 @@ def _parser() -> argparse.ArgumentParser:
                         help="duration in s (default: 3, one period of the path)")
     forces.add_argument("--format", choices=("table", "csv", "json", "markdown"),
                         default="table", help="output format (default: table)")
+    forces.add_argument("--method", choices=METHODS,
+                        default="rnea", help="inverse dynamics: Pinocchio's RNEA, or the "
+                        "paper's Lagrange, Gibbs-Appell/Kane or virtual work (default: rnea)")
     _output_option(forces)
     urdf = sub.add_parser("urdf", parents=[machine], help="the URDF used for the forces")
     _output_option(urdf)
@@ -104,6 +108,14 @@ def _parser() -> argparse.ArgumentParser:
                          help="soil density (default: the file's, 1200 kg/m^3)")
     payload.add_argument("--format", choices=("table", "json"), default="table")
     _output_option(payload)
+    bench = sub.add_parser("bench", help="benchmark the formulations, pipeline and start-up")
+    bench.add_argument("--samples", metavar="N", type=_samples, default=2000,
+                       help="states of the move operation for the formulations (default: 2000)")
+    bench.add_argument("--pipeline-samples", metavar="N", type=_samples, default=200_000,
+                       help="samples for the whole pipeline (default: 200000)")
+    bench.add_argument("--repeats", metavar="R", type=_samples, default=5,
+                       help="repeats; each figure is their median (default: 5)")
+    bench.add_argument("--format", choices=("table", "markdown"), default="table")
     play = sub.add_parser("play", help="play the loaded move operation in the browser (meshcat)")
     play.add_argument("--params", metavar="FILE", type=Path,
                       help="parameter file (default: the paper's machine)")
@@ -131,9 +143,10 @@ def _forces(args: argparse.Namespace) -> str:
     from .tables import format_operation
 
     model = _model(args)
-    op = move_operation(model, args.samples, args.duration)
+    op = move_operation(model, args.samples, args.duration, args.method)
+    method = "" if args.method == "rnea" else f", method {args.method}"
     title = (f"Loaded move operation (eq. 33): {args.samples} samples over {args.duration:g} s, "
-             f"payload {model.payload_mass:.2f} kg, {model.params.path.name}")
+             f"payload {model.payload_mass:.2f} kg, {model.params.path.name}{method}")
     return format_operation(op, args.format, title)
 
 
@@ -183,7 +196,16 @@ def _play(args: argparse.Namespace) -> str:
         return ""
 
 
-_COMMANDS = {"forces": _forces, "urdf": _urdf, "payload": _payload, "play": _play}
+def _bench(args: argparse.Namespace) -> str:
+    from .bench import baselines_note, benchmark, format_rows
+    from .model import load_model
+
+    rows = benchmark(load_model(), args.samples, args.pipeline_samples, args.repeats)
+    return format_rows(rows, markdown=args.format == "markdown") + "\n" + baselines_note(rows)
+
+
+_COMMANDS = {"forces": _forces, "urdf": _urdf, "payload": _payload, "play": _play,
+             "bench": _bench}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

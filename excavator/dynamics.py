@@ -7,28 +7,75 @@ enters every term as eq. 32 does.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pinocchio as pin
 
+from .errors import ExcavatorError
 from .model import ExcavatorModel
 
-__all__ = ["coriolis_matrix", "gravity_torques", "inverse_dynamics", "mass_matrix"]
+__all__ = [
+    "METHODS", "coriolis_matrix", "formulation_chain", "gravity_torques", "inverse_dynamics",
+    "mass_matrix",
+]
 
 
 def _batch(x: np.ndarray) -> np.ndarray:
     return np.atleast_2d(np.asarray(x, dtype=float))
 
 
-def inverse_dynamics(model: ExcavatorModel, q: np.ndarray, qd: np.ndarray,
-                     qdd: np.ndarray) -> np.ndarray:
-    """Joint torques tau = M(q) qdd + C(q, qd) qd + g(q) (N m), shape (N, 4), by batch RNEA.
+METHODS = ("rnea", "lagrange", "kane", "virtual-work")
+"""Inverse-dynamics methods: Pinocchio's RNEA, and the paper's three formulations."""
 
-    This is the torque the actuators supply, tau_k of eqs. 11, 15 and 16.
+
+def inverse_dynamics(model: ExcavatorModel, q: np.ndarray, qd: np.ndarray,
+                     qdd: np.ndarray, method: str = "rnea") -> np.ndarray:
+    """Joint torques tau = M(q) qdd + C(q, qd) qd + g(q) (N m), shape (N, 4).
+
+    This is the torque the actuators supply, tau_k of eqs. 11, 15 and 16. ``method`` is
+    "rnea" (Pinocchio's batch RNEA, the default), or one of the paper's formulations in
+    NumPy: "lagrange" (eqs. 8-11), "kane" (Gibbs-Appell, eqs. 12-15) or "virtual-work"
+    (eqs. 16-18), with the payload added by eq. 32.
     """
     q, qd, qdd = _batch(q), _batch(qd), _batch(qdd)
+    if method != "rnea":
+        return _formulation(model, method, q, qd, qdd)
     tau = pin.rneaInParallel(model.threads, model.pool, np.asfortranarray(q.T),
                              np.asfortranarray(qd.T), np.asfortranarray(qdd.T))
     return tau.T  # (N, 4), a view: no copy
+
+
+def formulation_chain(model: ExcavatorModel):
+    """The model as a chain for the paper's formulations, and its payload as a point mass.
+
+    Pinocchio folds the payload link into the bucket; here it is taken out again, so that it
+    enters as eq. 32 says: a point mass at the bucket's centre of mass.
+    """
+    from .formulations import Chain, PointMass
+
+    chain = Chain.from_model(model.model)
+    if model.payload_mass == 0:
+        return chain, []
+    frame = model.model.frames[model.model.getFrameId("payload", pin.FrameType.BODY)]
+    lever = np.array(frame.placement.translation)
+    bucket = model.model.inertias[frame.parentJoint] - pin.Inertia(
+        model.payload_mass, lever, np.zeros((3, 3)))
+    body = frame.parentJoint - 1
+    masses, levers, inertias = chain.masses.copy(), chain.levers.copy(), chain.inertias.copy()
+    masses[body], levers[body], inertias[body] = bucket.mass, bucket.lever, bucket.inertia
+    chain = replace(chain, masses=masses, levers=levers, inertias=inertias)
+    return chain, [PointMass(body, lever, model.payload_mass)]
+
+
+def _formulation(model: ExcavatorModel, method: str, q: np.ndarray, qd: np.ndarray,
+                 qdd: np.ndarray) -> np.ndarray:
+    from .formulations import METHODS as FORMULATIONS
+
+    if method not in FORMULATIONS:
+        raise ExcavatorError(f"unknown method {method!r}: choose one of {', '.join(METHODS)}")
+    chain, points = formulation_chain(model)
+    return FORMULATIONS[method](chain, q, qd, qdd, points)
 
 
 def mass_matrix(model: ExcavatorModel, q: np.ndarray) -> np.ndarray:

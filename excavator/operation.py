@@ -52,36 +52,50 @@ class Operation:
 
 def _in_chunks(threads: int, stage: Callable[..., tuple[np.ndarray, ...]],
                *arrays: np.ndarray) -> tuple[np.ndarray, ...]:
-    """``stage(*arrays)``, computed slice by slice and joined; errors name global samples."""
+    """``stage(*arrays)`` for a stage returning a tuple of arrays, computed slice by slice.
+
+    Each worker writes its slice of the results into arrays allocated once, while the slice
+    is still in cache; errors name the sample's index in the whole trajectory.
+    """
     n = len(arrays[0])
     if n <= CHUNK:
         return stage(*arrays)
-    starts = range(0, n, CHUNK)
+    probe = stage(*(a[:1] for a in arrays))  # the results' shapes and types
+    outputs = tuple(np.empty((n, *x.shape[1:]), dtype=x.dtype) for x in probe)
 
-    def run(start: int) -> tuple[np.ndarray, ...]:
+    def run(start: int) -> None:
         try:
-            return stage(*(a[start:start + CHUNK] for a in arrays))
+            parts = stage(*(a[start:start + CHUNK] for a in arrays))
         except SampleError as error:
             raise error.shifted(start) from None
+        for out, part in zip(outputs, parts, strict=True):
+            out[start:start + len(part)] = part
 
     with ThreadPoolExecutor(max_workers=threads) as pool:
-        parts = list(pool.map(run, starts))
-    return tuple(np.concatenate(column) for column in zip(*parts, strict=True))
+        list(pool.map(run, range(0, n, CHUNK)))
+    return outputs
 
 
-def _hydraulics(params: Parameters, q: np.ndarray, qd: np.ndarray,
-                tau: np.ndarray) -> tuple[np.ndarray, ...]:
+def _cylinders(params: Parameters, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, ...]:
     length, dl_dq = cylinder_lengths(params, q)
-    return length, dl_dq, extension_rates(dl_dq, qd), cylinder_forces(tau, dl_dq)
+    return length, dl_dq, extension_rates(dl_dq, qd)
+
+
+def _finish(model: ExcavatorModel, method: str, t: np.ndarray, q: np.ndarray, qd: np.ndarray,
+            qdd: np.ndarray, length: np.ndarray, dl_dq: np.ndarray,
+            rate: np.ndarray) -> Operation:
+    tau = inverse_dynamics(model, q, qd, qdd, method)
+    return Operation(np.asarray(t, dtype=float), q, qd, qdd, tau, length, dl_dq, rate,
+                     cylinder_forces(tau, dl_dq))
 
 
 def analyse(model: ExcavatorModel, t: np.ndarray, q: np.ndarray, qd: np.ndarray,
-            qdd: np.ndarray) -> Operation:
-    """Torques by RNEA with payload, then cylinder lengths, rates and forces (eq. 19)."""
-    tau = inverse_dynamics(model, q, qd, qdd)
-    length, dl_dq, rate, force = _in_chunks(model.threads, partial(_hydraulics, model.params),
-                                            q, qd, tau)
-    return Operation(np.asarray(t, dtype=float), q, qd, qdd, tau, length, dl_dq, rate, force)
+            qdd: np.ndarray, method: str = "rnea") -> Operation:
+    """Torques with payload (by RNEA, or by one of the paper's formulations: ``method`` as in
+    ``inverse_dynamics``), then cylinder lengths, rates and forces (eq. 19)."""
+    q, qd, qdd = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q, qd, qdd))
+    cylinders = _in_chunks(model.threads, partial(_cylinders, model.params), q, qd)
+    return _finish(model, method, t, q, qd, qdd, *cylinders)
 
 
 def sample_times(samples: int, duration: float) -> np.ndarray:
@@ -93,19 +107,19 @@ def sample_times(samples: int, duration: float) -> np.ndarray:
     return np.linspace(0.0, duration, int(samples))
 
 
-def _move_kinematics(params: Parameters, t: np.ndarray) -> tuple[np.ndarray, ...]:
+def _move(params: Parameters, t: np.ndarray) -> tuple[np.ndarray, ...]:
     path = move_path(t)
     q = inverse_kinematics(params, path.p)
-    return (q, *joint_rates(params, q, path.pd, path.pdd))
+    qd, qdd = joint_rates(params, q, path.pd, path.pdd)
+    return (q, qd, qdd, *_cylinders(params, q, qd))
 
 
 def move_operation(model: ExcavatorModel, samples: int = 301,
-                   duration: float = MOVE_PERIOD) -> Operation:
+                   duration: float = MOVE_PERIOD, method: str = "rnea") -> Operation:
     """The move operation: point 3 on the path of eq. 33, bucket level (eq. 39).
 
     Joint angles by inverse kinematics (eqs. 34-39, swing angle corrected), rates exactly
-    through point 3's Jacobian, then ``analyse``. One period is 3 s.
+    through point 3's Jacobian, then ``analyse`` with ``method``. One period is 3 s.
     """
     t = sample_times(samples, duration)
-    q, qd, qdd = _in_chunks(model.threads, partial(_move_kinematics, model.params), t)
-    return analyse(model, t, q, qd, qdd)
+    return _finish(model, method, t, *_in_chunks(model.threads, partial(_move, model.params), t))

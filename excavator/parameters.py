@@ -2,7 +2,7 @@
 
 The default file, ``urdf/mini_excavator.yaml``, is the paper's machine: Tables 1 and 2, the
 bucket of the section LOAD ON THE BUCKET, and our labelled assumptions. Both the xacro and
-this module read it. It is loaded with ``yaml.safe_load``: a parameter file is data, never code.
+this module read it. It is loaded with YAML's safe loader: a parameter file is data, never code.
 On load every field is checked (name, type, unit, sign, inertia physics) and converted to SI:
 lengths in m, angles in rad, masses in kg, inertia in kg m^2.
 """
@@ -25,6 +25,7 @@ __all__ = [
 ]
 
 SCHEMA_VERSION = "excavator-parameters/1"
+_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's is ten times faster
 LINK_NAMES = ("base", "boom", "stick", "bucket")
 JOINT_NAMES = ("swing", "boom", "stick", "bucket")
 
@@ -148,7 +149,7 @@ def _read_yaml(path: Path) -> dict[str, Any]:
     except OSError as error:
         raise ParameterError(f"{path}: cannot read parameter file: {error.strerror}") from None
     try:
-        raw = yaml.safe_load(text)
+        raw = yaml.load(text, Loader=_SAFE_LOADER)
     except yaml.YAMLError as error:
         mark = getattr(error, "problem_mark", None)
         line = f" at line {mark.line + 1}" if mark else ""

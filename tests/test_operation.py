@@ -29,7 +29,7 @@ def test_errors_in_a_later_slice_name_the_global_sample(params):
     p = np.tile([[2.0, 0.76, 0.0]], (3 * CHUNK, 1))
     p[CHUNK + 5] = [5.0, 0.76, 0.0]
     with pytest.raises(excavator.ReachError, match=f"^path sample {CHUNK + 5}: point 3"):
-        _in_chunks(2, partial(excavator.inverse_kinematics, params), p)
+        _in_chunks(2, lambda points: (excavator.inverse_kinematics(params, points),), p)
 
 
 def test_bad_sampling_is_a_clear_error(loaded):
