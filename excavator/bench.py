@@ -1,9 +1,9 @@
 """Benchmark: the cost of each formulation, of the whole pipeline and of start-up.
 
-Every figure is the median of repeats, and is set against a baseline measured in the same
-run, since the machine may be shared and noisy: a plain Python loop of ``pin.rnea`` over the
-same states, or ``python -c "import pinocchio"`` for start-up. This is a benchmark, not a
-test: it asserts nothing.
+Every figure is the median of repeats, and is set against a baseline timed in turn with it
+in the same run, since the machine may be shared and noisy: a plain Python loop of
+``pin.rnea`` over the same states, or ``python -c "import pinocchio"`` for start-up. This is
+a benchmark, not a test: it asserts nothing.
 """
 
 from __future__ import annotations
@@ -31,86 +31,90 @@ LOOP_SAMPLES = 200
 
 @dataclass(frozen=True)
 class Row:
-    """One measurement: ``seconds`` (median) for ``count`` items, and the same run's
-    ``baseline`` seconds for the same count, so ``ratio`` = seconds / baseline."""
+    """One measurement of ``count`` items: the medians of ``seconds`` and of the same run's
+    ``baseline`` seconds, and ``ratio``, the median of the paired ratios: candidate and
+    baseline are timed in turn, so that a noisy spell slows both of a pair."""
 
     section: str
     name: str
     count: int
     seconds: float
     baseline: float
-
-    @property
-    def ratio(self) -> float:
-        return self.seconds / self.baseline
+    ratio: float
 
     @property
     def per_item_us(self) -> float:
         return 1e6 * self.seconds / self.count
 
 
-def _median(run: Callable[[], object], repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        run()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+def _seconds(run: Callable[[], object]) -> float:
+    start = time.perf_counter()
+    run()
+    return time.perf_counter() - start
+
+
+def _paired(section: str, name: str, count: int, run: Callable[[], object],
+            baseline: Callable[[], object], repeats: int, scale: float = 1.0) -> Row:
+    """Time ``run`` and ``baseline`` in turn, ``repeats`` times; ``scale`` converts the
+    baseline's time to ``count`` items when it runs over another number."""
+    pairs = [(_seconds(run), scale * _seconds(baseline)) for _ in range(repeats)]
+    ours, theirs = zip(*pairs, strict=True)
+    return Row(section, name, count, statistics.median(ours), statistics.median(theirs),
+               statistics.median(a / b for a, b in pairs))
 
 
 def _rnea_loop(model: ExcavatorModel, op: Operation, count: int) -> Callable[[], None]:
+    """The baseline: ``pin.rnea`` state by state, on C-ordered copies (its best layout)."""
     m, d = model.model, model.data
-    states = list(zip(op.q[:count], op.qd[:count], op.qdd[:count], strict=True))
+    q, qd, qdd = (np.ascontiguousarray(x[:count]) for x in (op.q, op.qd, op.qdd))
 
     def run() -> None:
-        for q, qd, qdd in states:
-            pin.rnea(m, d, q, qd, qdd)
+        for i in range(count):
+            pin.rnea(m, d, q[i], qd[i], qdd[i])
     return run
 
 
 def _formulation_rows(model: ExcavatorModel, op: Operation, repeats: int) -> list[Row]:
-    n = len(op.t)
-    loop = _median(_rnea_loop(model, op, n), repeats)
-    rows = [Row("per sample", "pin.rnea, plain Python loop (baseline)", n, loop, loop),
-            Row("per sample", "pin.rneaInParallel, whole batch", n,
-                _median(lambda: inverse_dynamics(model, op.q, op.qd, op.qdd), repeats), loop)]
+    n, section = len(op.t), "per sample"
+    loop = _rnea_loop(model, op, n)
+    rows = [_paired(section, "pin.rnea, plain Python loop (baseline)", n, loop, loop, repeats),
+            _paired(section, "pin.rneaInParallel, whole batch", n,
+                    lambda: inverse_dynamics(model, op.q, op.qd, op.qdd), loop, repeats)]
     chain, points = formulation_chain(model)
     m = min(n, LOOP_SAMPLES)
     one_by_one = [(op.q[i:i + 1], op.qd[i:i + 1], op.qdd[i:i + 1]) for i in range(m)]
-    for name, formulation in METHODS.items():
-        batch = _median(lambda f=formulation: f(chain, op.q, op.qd, op.qdd, points), repeats)
-        single = _median(lambda f=formulation: [f(chain, *s, points) for s in one_by_one],
-                         repeats)
-        rows.append(Row("per sample", f"{name}, vectorised over the batch", n, batch, loop))
-        rows.append(Row("per sample", f"{name}, one sample per call", m, single, loop * m / n))
+    for name, f in METHODS.items():
+        rows.append(_paired(section, f"{name}, vectorised over the batch", n,
+                            lambda f=f: f(chain, op.q, op.qd, op.qdd, points), loop, repeats))
+        rows.append(_paired(section, f"{name}, one sample per call", m,
+                            lambda f=f: [f(chain, *s, points) for s in one_by_one], loop,
+                            repeats, scale=m / n))
     return rows
 
 
 def _pipeline_row(model: ExcavatorModel, samples: int, repeats: int) -> Row:
     op = move_operation(model, samples)
-    seconds = _median(lambda: move_operation(model, samples), repeats)
-    loop = _median(_rnea_loop(model, op, samples), max(1, repeats // 2))
-    return Row("pipeline", "move_operation: path, IK, rates, RNEA, hydraulics", samples,
-               seconds, loop)
+    return _paired("pipeline", "move_operation: path, IK, rates, RNEA, hydraulics", samples,
+                   lambda: move_operation(model, samples), _rnea_loop(model, op, samples),
+                   repeats)
 
 
 def _startup_row(repeats: int) -> Row:
     def process(*args: str) -> Callable[[], None]:
         return lambda: subprocess.run([sys.executable, *args], stdout=subprocess.DEVNULL,
                                       check=True)
-    baseline = _median(process("-c", "import pinocchio"), repeats)
-    seconds = _median(process("-m", "excavator", "forces"), repeats)
-    return Row("start-up", "excavator forces, whole process", 1, seconds, baseline)
+    return _paired("start-up", "excavator forces, whole process", 1,
+                   process("-m", "excavator", "forces"), process("-c", "import pinocchio"),
+                   repeats)
 
 
 def benchmark(model: ExcavatorModel, samples: int = 2000, pipeline_samples: int = 200_000,
-              repeats: int = 5) -> list[Row]:
+              repeats: int = 7) -> list[Row]:
     """Measure the formulations over ``samples`` states of the move operation, the pipeline
     over ``pipeline_samples``, and the start-up of ``excavator forces``."""
     op = move_operation(model, samples)
-    return [*_formulation_rows(model, op, repeats), _pipeline_row(model, pipeline_samples,
-                                                                  repeats),
-            _startup_row(repeats)]
+    return [*_formulation_rows(model, op, repeats),
+            _pipeline_row(model, pipeline_samples, repeats), _startup_row(repeats)]
 
 
 def format_rows(rows: list[Row], markdown: bool = False) -> str:
@@ -129,6 +133,7 @@ def format_rows(rows: list[Row], markdown: bool = False) -> str:
 
 def baselines_note(rows: list[Row]) -> str:
     """What each section's baseline is."""
-    return ("Baselines, measured in the same run: per sample and pipeline, a plain Python loop "
-            "of pin.rnea over the same states; start-up, python -c 'import pinocchio'.\n"
-            f"Medians of repeats. numpy {np.__version__}, pinocchio {pin.__version__}.\n")
+    return ("Baselines, timed in turn with each row: per sample and pipeline, a plain Python "
+            "loop of pin.rnea over the same states; start-up, python -c 'import pinocchio'.\n"
+            "Medians of the repeats; x baseline is the median of the paired ratios. "
+            f"numpy {np.__version__}, pinocchio {pin.__version__}.\n")

@@ -50,14 +50,20 @@ _positive = _number(lambda x: x > 0, "a positive number")
 _non_negative = _number(lambda x: x >= 0, "a non-negative number")
 
 
-def _samples(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if value < 2:
-        raise argparse.ArgumentTypeError(f"must be at least 2, got {value}")
-    return value
+def _whole(minimum: int) -> Callable[[str], int]:
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"must be at least {minimum}, got {value}")
+        return value
+    parse.__name__ = f"whole number of at least {minimum}"
+    return parse
+
+
+_samples, _repeats = _whole(2), _whole(1)
 
 
 def _machine_options() -> argparse.ArgumentParser:
@@ -113,8 +119,8 @@ def _parser() -> argparse.ArgumentParser:
                        help="states of the move operation for the formulations (default: 2000)")
     bench.add_argument("--pipeline-samples", metavar="N", type=_samples, default=200_000,
                        help="samples for the whole pipeline (default: 200000)")
-    bench.add_argument("--repeats", metavar="R", type=_samples, default=5,
-                       help="repeats; each figure is their median (default: 5)")
+    bench.add_argument("--repeats", metavar="R", type=_repeats, default=7,
+                       help="repeats; each figure is their median (default: 7)")
     bench.add_argument("--format", choices=("table", "markdown"), default="table")
     play = sub.add_parser("play", help="play the loaded move operation in the browser (meshcat)")
     play.add_argument("--params", metavar="FILE", type=Path,

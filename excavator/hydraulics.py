@@ -11,12 +11,12 @@ from __future__ import annotations
 import numpy as np
 
 from .errors import ParameterError, SingularPoseError
-from .kinematics import link_poses
+from .kinematics import Pose, link_poses, pose
 from .parameters import JOINT_NAMES, Parameters
 
 __all__ = [
     "CYLINDERS", "DEAD_CENTRE_TOLERANCE", "check_geometry", "cylinder_forces",
-    "cylinder_lengths", "extension_rates", "pin_points",
+    "cylinder_lengths", "extension_rates", "pin_points", "pose_lengths",
 ]
 
 CYLINDERS = JOINT_NAMES
@@ -26,50 +26,57 @@ DEAD_CENTRE_TOLERANCE = 1e-6
 """|dl/dq| (m/rad) below which a cylinder cannot hold a pose: dead centre or toggle."""
 
 
-def _triangle(a: float, b: float, alpha: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Law of cosines: side opposite ``alpha`` (m) and its derivative in alpha (m/rad)."""
-    length = np.sqrt(a**2 + b**2 - 2 * a * b * np.cos(alpha))
-    return length, a * b * np.sin(alpha) / length
+def _triangle(a: float, b: float, cos_alpha: np.ndarray,
+              sin_alpha: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Law of cosines: the side opposite angle alpha (m), and its derivative in alpha (m/rad)."""
+    length = np.sqrt(a**2 + b**2 - 2 * a * b * cos_alpha)
+    return length, a * b * sin_alpha / length
 
 
-def _six_bar(c: dict[str, float], theta4: np.ndarray) -> dict[str, np.ndarray]:
+def _angle(pose: Pose, k: int, sign: int, offset: float) -> tuple[np.ndarray, np.ndarray]:
+    """cos and sin of alpha = sign theta_k + offset, from the pose's cos and sin of theta_k."""
+    c, s = pose.cos[:, k], sign * pose.sin[:, k]
+    return c * np.cos(offset) - s * np.sin(offset), s * np.cos(offset) + c * np.sin(offset)
+
+
+def _six_bar(c: dict[str, float], gamma: tuple[np.ndarray, np.ndarray]) -> dict[str, np.ndarray]:
     """The bucket linkage of eqs. 26-29 with derivatives in theta4 by the chain rule.
 
-    Returns gamma_C, l_B1B2 and the angle B2-B1-H4 (for drawing), alpha_C, and the cylinder
-    length ``length`` with ``dl_dq`` (m/rad). ``closes`` is False where the links B1-H4 and
-    B2-H4 cannot meet (acos of eq. 28 out of [-1, 1]).
+    ``gamma`` is (cos, sin) of gamma_C (eq. 26: gamma_C = pi - theta4 - (delta_C1 + delta_C2),
+    so d gamma_C / d theta4 = -1). Returns l_B1B2, alpha_C, the cylinder length ``length``
+    and ``dl_dq`` (m/rad). ``closes`` is False where the links B1-H4 and B2-H4 cannot meet
+    (acos of eq. 28 out of [-1, 1]).
     """
     l3b1, l3b2, e, f, l_c4b1 = (c["l_3B1"], c["l_3B2"], c["l_B1H4"], c["l_B2H4"], c["l_C4B1"])
-    gamma = np.pi - theta4 - (c["delta_C1"] + c["delta_C2"])  # eq. 26, d gamma/d theta4 = -1
-    m, dm_dgamma = _triangle(l3b2, l3b1, gamma)  # eq. 27
+    cos_gamma, sin_gamma = gamma
+    m, dm_dgamma = _triangle(l3b2, l3b1, cos_gamma, sin_gamma)  # eq. 27
     dm = -dm_dgamma
     u = (f**2 - m**2 - e**2) / (2 * m * e)
     du = (-(f**2 - e**2) / (2 * e * m**2) - 1 / (2 * e)) * dm
-    w = l3b2 * np.sin(gamma) / m
-    dw = l3b2 * (-np.cos(gamma) * m - np.sin(gamma) * dm) / m**2
+    w = l3b2 * sin_gamma / m
+    dw = l3b2 * (-cos_gamma * m - sin_gamma * dm) / m**2
     closes = np.abs(u) < 1
     u_in = np.where(closes, u, 0.0)
     alpha = np.arccos(u_in) - np.arcsin(w) - c["delta_C3"]  # eq. 28
     dalpha = -du / np.sqrt(1 - u_in**2) - dw / np.sqrt(1 - w**2)
-    length, dl_dalpha = _triangle(l_c4b1, e, alpha)  # eq. 29
-    return {"gamma": gamma, "l_B1B2": m, "angle_B2B1H4": np.pi - np.arccos(u_in),
-            "alpha": alpha, "length": length, "dl_dq": dl_dalpha * dalpha, "closes": closes}
+    length, dl_dalpha = _triangle(l_c4b1, e, np.cos(alpha), np.sin(alpha))  # eq. 29
+    return {"l_B1B2": m, "alpha": alpha, "length": length, "dl_dq": dl_dalpha * dalpha,
+            "closes": closes}
 
 
-def _lengths(params: Parameters, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _lengths(params: Parameters, pose: Pose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Lengths (N, 4) in m, dl_k/dq_k (N, 4) in m/rad, and where the six-bar closes (N,)."""
-    q = np.atleast_2d(np.asarray(q, dtype=float))
     c = params.cylinders
-    sw, bm, st = c["swing"], c["boom"], c["stick"]
-    alpha_ba = q[:, 0] + sw["delta_BA"]  # eq. 20
-    alpha_l = np.pi / 2 + q[:, 1] - (bm["delta_L1"] - bm["delta_L2"])  # eq. 22
-    alpha_br = np.pi - q[:, 2] - (st["delta_BR1"] + st["delta_BR2"])  # eq. 24
-    l1, j1 = _triangle(sw["l_0C1"], sw["l_0H1"], alpha_ba)  # eq. 21
-    l2, j2 = _triangle(bm["l_1H2"], bm["l_1C2"], alpha_l)  # eq. 23
-    l3, j3 = _triangle(st["l_2C3"], st["l_2H3"], alpha_br)  # eq. 25
-    bucket = _six_bar(c["bucket"], q[:, 3])
-    length = np.stack([l1, l2, l3, bucket["length"]], axis=-1)
-    dl_dq = np.stack([j1, j2, -j3, bucket["dl_dq"]], axis=-1)
+    sw, bm, st, bk = c["swing"], c["boom"], c["stick"], c["bucket"]
+    alpha_ba = _angle(pose, 0, 1, sw["delta_BA"])  # eq. 20
+    alpha_l = _angle(pose, 1, 1, np.pi / 2 - (bm["delta_L1"] - bm["delta_L2"]))  # eq. 22
+    alpha_br = _angle(pose, 2, -1, np.pi - (st["delta_BR1"] + st["delta_BR2"]))  # eq. 24
+    l1, j1 = _triangle(sw["l_0C1"], sw["l_0H1"], *alpha_ba)  # eq. 21
+    l2, j2 = _triangle(bm["l_1H2"], bm["l_1C2"], *alpha_l)  # eq. 23
+    l3, j3 = _triangle(st["l_2C3"], st["l_2H3"], *alpha_br)  # eq. 25
+    bucket = _six_bar(bk, _angle(pose, 3, -1, np.pi - (bk["delta_C1"] + bk["delta_C2"])))
+    length = np.stack([l1, l2, l3, bucket["length"]]).T  # column-wise: see kinematics
+    dl_dq = np.stack([j1, j2, -j3, bucket["dl_dq"]]).T
     return length, dl_dq, bucket["closes"]
 
 
@@ -87,9 +94,13 @@ def cylinder_lengths(params: Parameters, q: np.ndarray) -> tuple[np.ndarray, np.
     Eqs. 20-29; the derivatives are analytic, through eqs. 26-28 for the six-bar.
     Raises SingularPoseError where the six-bar cannot assemble.
     """
-    q = np.atleast_2d(q)
-    length, dl_dq, closes = _lengths(params, q)
-    _require_assembly(closes, q)
+    return pose_lengths(params, pose(q))
+
+
+def pose_lengths(params: Parameters, pose: Pose) -> tuple[np.ndarray, np.ndarray]:
+    """``cylinder_lengths`` at a Pose, whose cosines and sines it reuses."""
+    length, dl_dq, closes = _lengths(params, pose)
+    _require_assembly(closes, pose.q)
     return length, dl_dq
 
 
@@ -121,7 +132,7 @@ def check_geometry(params: Parameters, samples: int = 2001) -> None:
     """
     s = np.linspace(0.0, 1.0, samples)[:, None]
     q = params.lower_limits + s * (params.upper_limits - params.lower_limits)
-    _, dl_dq, closes = _lengths(params, q)
+    _, dl_dq, closes = _lengths(params, pose(q))
     where = f"{params.path}: "
     if not closes.all():
         i = int(np.argmin(closes))

@@ -20,9 +20,9 @@ if TYPE_CHECKING:
     from .model import ExcavatorModel
 
 __all__ = [
-    "MOVE_PERIOD", "POINT_FRAMES", "WORLD_FROM_PAPER", "PathSamples", "inverse_kinematics",
-    "joint_rates", "link_poses", "move_path", "point3_drift", "point3_jacobian",
-    "point_positions",
+    "MOVE_PERIOD", "POINT_FRAMES", "WORLD_FROM_PAPER", "PathSamples", "Pose", "inverse_kinematics",
+    "inverse_pose", "joint_rates", "link_poses", "move_path", "point3_drift", "point3_jacobian",
+    "point_positions", "pose", "pose_rates",
 ]
 
 WORLD_FROM_PAPER = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
@@ -38,7 +38,8 @@ BUCKET_PITCH = -np.pi
 """theta2 + theta3 + theta4 during the move operation (rad), eq. 39: bucket kept level."""
 
 _X0, _Y0, _AMPLITUDE = 2.0, 0.76, 0.40  # eq. 33, m
-_OMEGA_X, _OMEGA_Z = 4 * np.pi / 3, 2 * np.pi / 3  # eq. 33, rad/s
+_OMEGA_Z = 2 * np.pi / 3  # eq. 33, rad/s
+_OMEGA_X = 2 * _OMEGA_Z
 
 
 @dataclass(frozen=True)
@@ -54,18 +55,28 @@ class PathSamples:
     pdd: np.ndarray
 
 
+def _columns(*columns: np.ndarray) -> np.ndarray:
+    """An (N, k) array stored column by column (Fortran order), so that each column is
+    contiguous: the vectorised formulas below work column-wise."""
+    return np.stack(columns).T
+
+
+def _empty(n: int, k: int) -> np.ndarray:
+    return np.empty((k, n)).T
+
+
 def move_path(t: np.ndarray) -> PathSamples:
     """The move operation's path of point 3 (eq. 33) and its exact time derivatives.
 
     x3 = 0.40 sin(4 pi t / 3) + 2, y3 = 0.76, z3 = 0.40 cos(2 pi t / 3), in m, t in s.
     """
     t = np.asarray(t, dtype=float)
-    sx, cx = np.sin(_OMEGA_X * t), np.cos(_OMEGA_X * t)
     sz, cz = np.sin(_OMEGA_Z * t), np.cos(_OMEGA_Z * t)
+    sx, cx = 2 * sz * cz, 1 - 2 * sz * sz  # omega_x = 2 omega_z: double angles
     zero, a = np.zeros_like(t), _AMPLITUDE
-    p = np.stack([a * sx + _X0, zero + _Y0, a * cz], axis=-1)
-    pd = np.stack([a * _OMEGA_X * cx, zero, -a * _OMEGA_Z * sz], axis=-1)
-    pdd = np.stack([-a * _OMEGA_X**2 * sx, zero, -a * _OMEGA_Z**2 * cz], axis=-1)
+    p = _columns(a * sx + _X0, zero + _Y0, a * cz)
+    pd = _columns(a * _OMEGA_X * cx, zero, -a * _OMEGA_Z * sz)
+    pdd = _columns(-a * _OMEGA_X**2 * sx, zero, -a * _OMEGA_Z**2 * cz)
     return PathSamples(t, p, pd, pdd)
 
 
@@ -73,6 +84,20 @@ def _foot(params: Parameters) -> tuple[float, float]:
     """Point 1 in frame 1's xy plane (m): l01 (cos dL3, sin dL3), eq. 34."""
     c = params.chain
     return c["l_01"] * np.cos(c["delta_L3"]), c["l_01"] * np.sin(c["delta_L3"])
+
+
+class Pose(NamedTuple):
+    """Joint angles ``q`` (N, 4) in rad with their cosines ``cos`` and sines ``sin``."""
+
+    q: np.ndarray
+    cos: np.ndarray
+    sin: np.ndarray
+
+
+def pose(q: np.ndarray) -> Pose:
+    """The Pose of joint angles ``q`` (N, 4), rad."""
+    q = np.atleast_2d(np.asarray(q, dtype=float))
+    return Pose(q, np.cos(q), np.sin(q))
 
 
 def inverse_kinematics(params: Parameters, p: np.ndarray,
@@ -84,21 +109,41 @@ def inverse_kinematics(params: Parameters, p: np.ndarray,
     keeps theta2 + theta3 + theta4 = ``bucket_pitch`` (eq. 39: -pi). Raises ReachError
     naming the first sample that is out of reach or outside the joint limits.
     """
+    return inverse_pose(params, p, bucket_pitch).q
+
+
+def inverse_pose(params: Parameters, p: np.ndarray,
+                 bucket_pitch: float = BUCKET_PITCH) -> Pose:
+    """``inverse_kinematics`` with the angles' cosines and sines, found from the same
+    triangles (eqs. 34-38) without further trigonometric calls."""
     p = np.atleast_2d(np.asarray(p, dtype=float))
     x3, y3, z3 = p[:, 0], p[:, 1], p[:, 2]
     l12, l23 = params.chain["l_12"], params.chain["l_23"]
     a, b = _foot(params)
-    theta1 = -np.arctan2(z3, x3)  # eq. 36, corrected
-    d = np.hypot(x3 - a * np.cos(theta1), -z3 - a * np.sin(theta1))  # eq. 34
+    reach = np.hypot(x3, z3)
+    with np.errstate(divide="ignore", invalid="ignore"):  # reach 0 is reported just below
+        c1, s1 = x3 / reach, -z3 / reach  # theta1 = -atan2(z3, x3): eq. 36, corrected
+    d = np.hypot(x3 - a * c1, -z3 - a * s1)  # eq. 34
     r = np.hypot(d, y3 - b)  # eq. 35
-    _check_reach(p, np.hypot(x3, z3) - a, r, l12, l23)
-    theta2 = (np.arccos((l12**2 + r**2 - l23**2) / (2 * l12 * r))
-              + np.arcsin((y3 - b) / r))  # eq. 37
-    theta3 = np.arccos((l12**2 + l23**2 - r**2) / (2 * l12 * l23)) - np.pi  # eq. 38
-    theta4 = bucket_pitch - theta3 - theta2  # eq. 39
-    q = np.stack([theta1, theta2, theta3, theta4], axis=-1)
+    _check_reach(p, reach - a, r, l12, l23)
+    cos_shoulder = (l12**2 + r**2 - l23**2) / (2 * l12 * r)
+    sin_shoulder = np.sqrt(1 - cos_shoulder**2)
+    sin_rise, cos_rise = (y3 - b) / r, d / r
+    cos_elbow = (l12**2 + l23**2 - r**2) / (2 * l12 * l23)
+    q = _empty(len(p), 4)
+    q[:, 0] = -np.arctan2(z3, x3)
+    q[:, 1] = np.arccos(cos_shoulder) + np.arcsin(sin_rise)  # eq. 37
+    q[:, 2] = np.arccos(cos_elbow) - np.pi  # eq. 38
+    q[:, 3] = bucket_pitch - q[:, 2] - q[:, 1]  # eq. 39
     _check_limits(params, q)
-    return q
+    c2 = cos_shoulder * cos_rise - sin_shoulder * sin_rise
+    s2 = sin_shoulder * cos_rise + cos_shoulder * sin_rise
+    c3, s3 = -cos_elbow, -np.sqrt(1 - cos_elbow**2)  # theta3 in (-pi, 0)
+    c23, s23 = c2 * c3 - s2 * s3, s2 * c3 + c2 * s3
+    cp, sp = np.cos(bucket_pitch), np.sin(bucket_pitch)
+    cos = _columns(c1, c2, c3, cp * c23 + sp * s23)
+    sin = _columns(s1, s2, s3, sp * c23 - cp * s23)
+    return Pose(q, cos, sin)
 
 
 def _check_reach(p: np.ndarray, ahead: np.ndarray, r: np.ndarray, l12: float,
@@ -143,13 +188,14 @@ class _Arm(NamedTuple):
     h_3: np.ndarray
 
 
-def _arm(params: Parameters, q: np.ndarray) -> _Arm:
+def _arm(params: Parameters, pose: Pose) -> _Arm:
     l12, l23 = params.chain["l_12"], params.chain["l_23"]
     a, _ = _foot(params)
-    phi3 = q[:, 1] + q[:, 2]
-    boom = l12 * np.cos(q[:, 1]), l12 * np.sin(q[:, 1])
-    stick = l23 * np.cos(phi3), l23 * np.sin(phi3)
-    return _Arm(np.cos(q[:, 0]), np.sin(q[:, 0]), boom, stick, a + boom[0] + stick[0],
+    c, s = pose.cos, pose.sin
+    boom = l12 * c[:, 1], l12 * s[:, 1]
+    stick = (l23 * (c[:, 1] * c[:, 2] - s[:, 1] * s[:, 2]),
+             l23 * (s[:, 1] * c[:, 2] + c[:, 1] * s[:, 2]))
+    return _Arm(c[:, 0], s[:, 0], boom, stick, a + boom[0] + stick[0],
                 -boom[1] - stick[1], -stick[1], boom[0] + stick[0], stick[0])
 
 
@@ -158,7 +204,7 @@ def point3_jacobian(params: Parameters, q: np.ndarray) -> np.ndarray:
 
     Point 3 = (rho cos theta1, h, -rho sin theta1), rho and h its reach and height in frame 1.
     """
-    arm = _arm(params, q)
+    arm = _arm(params, pose(q))
     c1, s1 = arm.c1, arm.s1
     jac = np.empty((len(q), 3, 3))
     jac[:, 0] = np.stack([-arm.rho * s1, arm.rho_2 * c1, arm.rho_3 * c1], axis=-1)
@@ -169,7 +215,7 @@ def point3_jacobian(params: Parameters, q: np.ndarray) -> np.ndarray:
 
 def point3_drift(params: Parameters, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
     """dJ/dt qd for point 3, shape (N, 3), in m/s^2: its acceleration when qdd = 0."""
-    return _drift(_arm(params, q), qd)
+    return _drift(_arm(params, pose(q)), qd)
 
 
 def _drift(arm: _Arm, qd: np.ndarray) -> np.ndarray:
@@ -179,7 +225,7 @@ def _drift(arm: _Arm, qd: np.ndarray) -> np.ndarray:
     rho_drift = -arm.boom[0] * w2_sq - arm.stick[0] * w3_sq
     h_drift = -arm.boom[1] * w2_sq - arm.stick[1] * w3_sq
     coriolis, centripetal = 2 * rho_dot * w1, arm.rho * w1 * w1
-    out = np.empty((len(qd), 3))
+    out = _empty(len(qd), 3)
     out[:, 0] = (rho_drift - centripetal) * arm.c1 - coriolis * arm.s1
     out[:, 1] = h_drift
     out[:, 2] = -(rho_drift - centripetal) * arm.s1 - coriolis * arm.c1
@@ -196,7 +242,7 @@ def _solve(arm: _Arm, b: np.ndarray) -> np.ndarray:
     """
     det = arm.rho_2 * arm.h_3 - arm.rho_3 * arm.h_2
     radial = b[:, 0] * arm.c1 - b[:, 2] * arm.s1
-    out = np.empty((len(b), 3))
+    out = _empty(len(b), 3)
     out[:, 0] = (-b[:, 0] * arm.s1 - b[:, 2] * arm.c1) / arm.rho
     out[:, 1] = (radial * arm.h_3 - arm.rho_3 * b[:, 1]) / det
     out[:, 2] = (arm.rho_2 * b[:, 1] - arm.h_2 * radial) / det
@@ -211,7 +257,13 @@ def joint_rates(params: Parameters, q: np.ndarray, pd: np.ndarray,
     theta1..theta3 (inverted in closed form); the bucket keeps its pitch (eq. 39), so
     qd4 = -qd2 - qd3, likewise qdd4. Raises ReachError where J is singular.
     """
-    arm = _arm(params, q)
+    return pose_rates(params, pose(q), pd, pdd)
+
+
+def pose_rates(params: Parameters, pose: Pose, pd: np.ndarray,
+               pdd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``joint_rates`` at a Pose, whose cosines and sines it reuses."""
+    q, arm = pose.q, _arm(params, pose)
     det = arm.rho_2 * arm.h_3 - arm.rho_3 * arm.h_2
     if (bad := (np.abs(det) < 1e-9) | (np.abs(arm.rho) < 1e-9)).any():
         i = int(np.argmax(bad))

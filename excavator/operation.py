@@ -18,8 +18,8 @@ import numpy as np
 
 from .dynamics import inverse_dynamics
 from .errors import ExcavatorError, SampleError
-from .hydraulics import cylinder_forces, cylinder_lengths, extension_rates
-from .kinematics import MOVE_PERIOD, inverse_kinematics, joint_rates, move_path
+from .hydraulics import cylinder_forces, cylinder_lengths, extension_rates, pose_lengths
+from .kinematics import MOVE_PERIOD, inverse_pose, move_path, pose_rates
 from .model import ExcavatorModel
 from .parameters import Parameters
 
@@ -61,7 +61,7 @@ def _in_chunks(threads: int, stage: Callable[..., tuple[np.ndarray, ...]],
     if n <= CHUNK:
         return stage(*arrays)
     probe = stage(*(a[:1] for a in arrays))  # the results' shapes and types
-    outputs = tuple(np.empty((n, *x.shape[1:]), dtype=x.dtype) for x in probe)
+    outputs = tuple(np.empty((n, *x.shape[1:]), dtype=x.dtype, order="F") for x in probe)
 
     def run(start: int) -> None:
         try:
@@ -79,6 +79,14 @@ def _in_chunks(threads: int, stage: Callable[..., tuple[np.ndarray, ...]],
 def _cylinders(params: Parameters, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, ...]:
     length, dl_dq = cylinder_lengths(params, q)
     return length, dl_dq, extension_rates(dl_dq, qd)
+
+
+def _move(params: Parameters, t: np.ndarray) -> tuple[np.ndarray, ...]:
+    path = move_path(t)
+    at = inverse_pose(params, path.p)
+    qd, qdd = pose_rates(params, at, path.pd, path.pdd)
+    length, dl_dq = pose_lengths(params, at)
+    return at.q, qd, qdd, length, dl_dq, extension_rates(dl_dq, qd)
 
 
 def _finish(model: ExcavatorModel, method: str, t: np.ndarray, q: np.ndarray, qd: np.ndarray,
@@ -105,13 +113,6 @@ def sample_times(samples: int, duration: float) -> np.ndarray:
     if not (math.isfinite(duration) and duration > 0):
         raise ExcavatorError(f"duration must be a positive number of seconds, got {duration}")
     return np.linspace(0.0, duration, int(samples))
-
-
-def _move(params: Parameters, t: np.ndarray) -> tuple[np.ndarray, ...]:
-    path = move_path(t)
-    q = inverse_kinematics(params, path.p)
-    qd, qdd = joint_rates(params, q, path.pd, path.pdd)
-    return (q, qd, qdd, *_cylinders(params, q, qd))
 
 
 def move_operation(model: ExcavatorModel, samples: int = 301,

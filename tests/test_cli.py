@@ -165,3 +165,38 @@ def test_forces_does_not_import_the_viewer_stack():
 
 def test_api_errors_are_excavator_errors():
     assert issubclass(excavator.ReachError, ValueError)
+
+
+@pytest.mark.parametrize("method", ["rnea", "lagrange", "kane", "virtual-work"])
+@pytest.mark.parametrize("fmt", ["table", "csv", "json", "markdown"])
+def test_every_method_in_every_format(capsys, method, fmt, move):
+    status, out, err = run(capsys, "forces", "--method", method, "--format", fmt)
+    assert status == 0 and err == ""
+    if fmt == "csv":
+        values = np.array(list(csv.reader(io.StringIO(out)))[1:], dtype=float)
+        np.testing.assert_allclose(values[:, 21:25], move.force, rtol=1e-9)
+    elif fmt == "json":
+        forces = np.array([[r[f"force{k}"] for k in (1, 2, 3, 4)] for r in json.loads(out)])
+        np.testing.assert_allclose(forces, move.force, rtol=1e-9)
+    else:
+        assert f"{move.force[:, 1].max() / 1e3:.3f}" in out
+
+
+def test_unknown_method_is_one_line(capsys):
+    status, out, err = run(capsys, "forces", "--method", "newton")
+    assert status == 2 and out == "" and err.count("\n") == 1
+    assert "invalid choice: 'newton'" in err
+
+
+def test_bench_reports_every_row_against_its_baseline(capsys):
+    status, out, err = run(capsys, "bench", "--samples", "20", "--pipeline-samples", "50",
+                           "--repeats", "1", "--format", "markdown")
+    assert status == 0 and err == ""
+    rows = [line.split("|")[1:-1] for line in out.splitlines() if line.startswith("| ")][1:]
+    names = [r[1].strip() for r in rows]
+    for method in ("lagrange", "kane", "virtual-work"):
+        assert f"{method}, vectorised over the batch" in names
+        assert f"{method}, one sample per call" in names
+    assert any(n.startswith("move_operation") for n in names)
+    assert "excavator forces, whole process" in names
+    assert all(float(r[5]) > 0 for r in rows)

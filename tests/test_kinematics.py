@@ -105,7 +105,7 @@ def test_unreachable_point_names_sample_and_reason(params, point, reason):
 def test_closed_form_inverse_of_the_point3_jacobian(params, random_poses, rng):
     b = rng.normal(size=(len(random_poses), 3))
     kin = excavator.kinematics
-    x = kin._solve(kin._arm(params, random_poses), b)
+    x = kin._solve(kin._arm(params, kin.pose(random_poses)), b)
     jac = excavator.point3_jacobian(params, random_poses)
     np.testing.assert_allclose(np.einsum("nij,nj->ni", jac, x), b, atol=1e-10)
 
@@ -114,3 +114,9 @@ def test_singular_arm_is_reported(params):
     stretched = np.array([[0.0, 0.3, -1.0, -2.0], [0.0, 0.3, 0.0, -2.0]])
     with pytest.raises(excavator.ReachError, match="path sample 1: the arm is singular"):
         excavator.joint_rates(params, stretched, np.ones((2, 3)), np.ones((2, 3)))
+
+
+def test_inverse_pose_trigonometry_is_that_of_its_angles(params):
+    at = excavator.kinematics.inverse_pose(params, _path().p)
+    np.testing.assert_allclose(at.cos, np.cos(at.q), atol=1e-12)
+    np.testing.assert_allclose(at.sin, np.sin(at.q), atol=1e-12)

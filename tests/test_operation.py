@@ -1,6 +1,5 @@
 """An operation: the sliced, threaded pipeline equals the plain one, sample for sample."""
 
-from functools import partial
 
 import numpy as np
 import pytest
@@ -19,10 +18,12 @@ def test_large_operation_equals_its_pieces_computed_whole(loaded):
     tau = excavator.inverse_dynamics(loaded, q, qd, qdd)
     length, dl_dq = excavator.cylinder_lengths(params, q)
     np.testing.assert_array_equal(op.q, q)
-    np.testing.assert_array_equal(op.qdd, qdd)
-    np.testing.assert_array_equal(op.tau, tau)
-    np.testing.assert_array_equal(op.length, length)
-    np.testing.assert_array_equal(op.force, excavator.cylinder_forces(tau, dl_dq))
+    # the pipeline takes cosines from the inverse kinematics' triangles: equal to round-off
+    np.testing.assert_allclose(op.qdd, qdd, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(op.tau, tau, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(op.length, length, rtol=1e-14)
+    np.testing.assert_allclose(op.force, excavator.cylinder_forces(tau, dl_dq), rtol=1e-11,
+                               atol=1e-7)
 
 
 def test_errors_in_a_later_slice_name_the_global_sample(params):
