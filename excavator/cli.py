@@ -1,4 +1,5 @@
-"""The command line: ``excavator forces | urdf | payload | play | bench``.
+"""The command line: ``excavator forces | urdf | payload | play | bench | digging-forces |
+lift-chart | envelope | plot``.
 
 Data goes to stdout (or ``--output FILE``, written atomically), messages to stderr. Bad input
 gets one line on stderr and exit status 2. Heavy modules are imported only by the
@@ -13,6 +14,7 @@ import os
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import NamedTuple
 
 from .dynamics import METHODS
 from .output import write_atomically
@@ -20,6 +22,7 @@ from .output import write_atomically
 __all__ = ["main"]
 
 EXIT_BAD_INPUT = 2
+EXIT_INFEASIBLE = 1  # --strict: the data is written, and a limit is broken
 
 
 class _Parser(argparse.ArgumentParser):
@@ -99,6 +102,9 @@ def _parser() -> argparse.ArgumentParser:
                         help="duration in s (default: 3, one period of the path)")
     forces.add_argument("--format", choices=("table", "csv", "json", "markdown"),
                         default="table", help="output format (default: table)")
+    forces.add_argument("--strict", action="store_true",
+                        help="exit 1 if a cylinder leaves its stroke, exceeds relief pressure "
+                        "or nears toggle (the table is written all the same)")
     forces.add_argument("--method", choices=METHODS,
                         default="rnea", help="inverse dynamics: Pinocchio's RNEA, or the "
                         "paper's Lagrange, Gibbs-Appell/Kane or virtual work (default: rnea)")
@@ -122,6 +128,34 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("--repeats", metavar="R", type=_repeats, default=7,
                        help="repeats; each figure is their median (default: 7)")
     bench.add_argument("--format", choices=("table", "markdown"), default="table")
+    digging = sub.add_parser("digging-forces", help="bucket breakout and arm tear-out, ISO 6015")
+    digging.add_argument("--params", metavar="FILE", type=Path,
+                         help="parameter file (default: the paper's machine)")
+    digging.add_argument("--samples", metavar="N", type=_samples, default=181,
+                         help="joint angles per curve (default: 181)")
+    digging.add_argument("--format", choices=("table", "json"), default="table")
+    _output_option(digging)
+    lift = sub.add_parser("lift-chart", help="hydraulic lift capacity, ISO 10567 style")
+    lift.add_argument("--params", metavar="FILE", type=Path,
+                      help="parameter file (default: the paper's machine)")
+    lift.add_argument("--format", choices=("table", "json"), default="table")
+    _output_option(lift)
+    env = sub.add_parser("envelope", parents=[machine],
+                         help="static cylinder forces over the workspace, worst poses")
+    env.add_argument("--grid", metavar="N", type=_samples, default=100,
+                     help="angles per joint for boom, stick and bucket: N^3 poses "
+                     "(default: 100)")
+    env.add_argument("--format", choices=("table", "json"), default="table")
+    env.add_argument("--plot", metavar="PNG", type=Path,
+                     help="also write a heat map (needs matplotlib: the [plot] extra)")
+    _output_option(env)
+    plot = sub.add_parser("plot", help="PNGs of the paper's Figures 6-8, pressures and "
+                          "digging forces (needs the [plot] extra)")
+    plot.add_argument("--params", metavar="FILE", type=Path,
+                      help="parameter file (default: the paper's machine)")
+    plot.add_argument("--payload", choices=("sae", "cece", "none"), default="sae")
+    plot.add_argument("--output", metavar="DIR", type=Path, required=True,
+                      help="folder for the PNGs")
     play = sub.add_parser("play", help="play the loaded move operation in the browser (meshcat)")
     play.add_argument("--params", metavar="FILE", type=Path,
                       help="parameter file (default: the paper's machine)")
@@ -144,16 +178,123 @@ def _model(args: argparse.Namespace):
     return load_model(args.params, load, args.soil_density)
 
 
-def _forces(args: argparse.Namespace) -> str:
+class _Output(NamedTuple):
+    """A command's data, and the lines that make it fail after the data is written."""
+
+    text: str
+    failures: Sequence[str] = ()
+
+
+def _forces(args: argparse.Namespace) -> _Output:
     from .operation import move_operation
-    from .tables import format_operation
+    from .tables import Report, format_report
 
     model = _model(args)
-    op = move_operation(model, args.samples, args.duration, args.method)
+    report = Report.of(model.params,
+                       move_operation(model, args.samples, args.duration, args.method))
     method = "" if args.method == "rnea" else f", method {args.method}"
     title = (f"Loaded move operation (eq. 33): {args.samples} samples over {args.duration:g} s, "
              f"payload {model.payload_mass:.2f} kg, {model.params.path.name}{method}")
-    return format_operation(op, args.format, title)
+    failures = [f"infeasible: {v.describe()}" for v in report.violations] if args.strict else []
+    return _Output(format_report(report, args.format, title), failures)
+
+
+def _digging_forces(args: argparse.Namespace) -> str:
+    import json
+
+    from .digging import digging_forces
+    from .parameters import load_parameters
+
+    params = load_parameters(args.params)
+    forces = digging_forces(params, args.samples)
+    if args.format == "json":
+        return json.dumps(forces.as_dict(), indent=1) + "\n"
+    summary = forces.as_dict()
+    lines = [f"Digging forces at relief pressure {params.relief_pressure / 1e6:g} MPa "
+             "(ISO 6015 style, force at the tooth tip)",
+             f"  bucket breakout  {forces.bucket_breakout / 1e3:7.2f} kN at bucket angle "
+             f"{summary['bucket_breakout_angle']:.1f} deg",
+             f"  arm tear-out     {forces.arm_tearout / 1e3:7.2f} kN at stick angle "
+             f"{summary['arm_tearout_angle']:.1f} deg (bucket in line with the stick)", "",
+             "bucket θ4 [deg]  breakout [kN]    stick θ3 [deg]  tear-out [kN]"]
+    step = max(1, len(forces.bucket_angle) // 12)
+    for i in range(0, len(forces.bucket_angle), step):
+        lines.append(f"{math.degrees(forces.bucket_angle[i]):15.1f}  "
+                     f"{forces.breakout[i] / 1e3:13.2f}    "
+                     f"{math.degrees(forces.stick_angle[i]):14.1f}  "
+                     f"{forces.tearout[i] / 1e3:13.2f}")
+    return "\n".join(lines) + "\n"
+
+
+def _lift_chart(args: argparse.Namespace) -> str:
+    import json
+
+    import numpy as np
+
+    from .capacity import lift_chart
+    from .model import load_model
+
+    chart = lift_chart(load_model(args.params, "none"), np.arange(1.0, 3.01, 0.25),
+                       np.arange(2.0, -1.51, -0.25))
+    if args.format == "json":
+        return json.dumps({"reach": chart.reach.tolist(), "height": chart.height.tolist(),
+                           "capacity": [[None if np.isnan(x) else float(x) for x in row]
+                                        for row in chart.capacity],
+                           "limit": chart.limit.tolist()}, indent=1) + "\n"
+    header = "height \\ reach [m] " + "".join(f"{r:7.2f}" for r in chart.reach)
+    rows = [f"{h:18.2f} " + "".join("      -" if np.isnan(x) else f"{x:7.0f}" for x in row)
+            for h, row in zip(chart.height, chart.capacity, strict=True)]
+    return ("Hydraulic lift capacity (kg) at the bucket pin, over the front, boom and stick "
+            "cylinders at relief pressure.\nHeight and reach of the pin from the swing pin; "
+            "- where the pin cannot go. Tipping is NOT included: the paper gives no\n"
+            "undercarriage mass. ISO 10567 rates 87 % of the hydraulic capacity (and 75 % of "
+            "the tipping load).\n\n" + "\n".join([header, *rows]) + "\n")
+
+
+def _envelope(args: argparse.Namespace) -> str:
+    import json
+    import math as m
+
+    from .capacity import envelope
+    from .hydraulics import CYLINDERS
+
+    model = _model(args)
+    result = envelope(model, args.grid)
+    if args.plot is not None:
+        from .plots import plot_envelope
+
+        plot_envelope(result, args.grid, args.plot)
+    rows = []
+    for k, name in enumerate(CYLINDERS[1:], start=1):
+        for kind, index in (("push", result.worst_push[k]), ("pull", result.worst_pull[k])):
+            force = float(result.force[index, k])
+            if (force > 0) == (kind == "push") and force != 0:
+                rows.append({"cylinder": name, "kind": kind, "force": force,
+                             "q": [m.degrees(x) for x in result.q[index]]})
+    if args.format == "json":
+        return json.dumps({"poses": len(result.q), "worst": rows}, indent=1) + "\n"
+    lines = [f"Static cylinder forces (gravity and payload {model.payload_mass:.2f} kg) over "
+             f"{len(result.q)} poses within the joint limits, swing at 0 (gravity is along the "
+             "swing axis: the swing cylinder carries no static force)", "",
+             "cylinder  worst      F [kN]   θ2 [deg]  θ3 [deg]  θ4 [deg]"]
+    lines += [f"{r['cylinder']:8}  {r['kind']:5}  {r['force'] / 1e3:9.3f}  "
+              f"{r['q'][1]:9.2f} {r['q'][2]:9.2f} {r['q'][3]:9.2f}" for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+def _plot(args: argparse.Namespace) -> str:
+    from .digging import digging_forces
+    from .model import load_model
+    from .operation import move_operation
+    from .plots import plot_all
+
+    loaded = load_model(args.params, args.payload)
+    empty = load_model(loaded.params, "none")
+    paths = plot_all(loaded.params, move_operation(loaded), move_operation(empty),
+                     digging_forces(loaded.params), args.output)
+    for path in paths:
+        print(f"excavator plot: wrote {path}", file=sys.stderr)
+    return ""
 
 
 def _urdf(args: argparse.Namespace) -> str:
@@ -211,19 +352,25 @@ def _bench(args: argparse.Namespace) -> str:
 
 
 _COMMANDS = {"forces": _forces, "urdf": _urdf, "payload": _payload, "play": _play,
-             "bench": _bench}
+             "bench": _bench, "digging-forces": _digging_forces, "lift-chart": _lift_chart,
+             "envelope": _envelope, "plot": _plot}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     try:
         args = _parser().parse_args(argv)
-        text = _COMMANDS[args.command](args)
+        result = _COMMANDS[args.command](args)
+        text, failures = (result, ()) if isinstance(result, str) else result
         output = getattr(args, "output", None)
-        if output is None:
+        if args.command == "plot" or output is None:
             sys.stdout.write(text)
         else:
             write_atomically(output, text)
+        for line in failures:
+            print(f"excavator {args.command}: {line}", file=sys.stderr)
+        if failures:
+            return EXIT_INFEASIBLE
     except _UsageError as error:
         print(error, file=sys.stderr)
         return EXIT_BAD_INPUT

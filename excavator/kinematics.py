@@ -22,7 +22,7 @@ if TYPE_CHECKING:
 __all__ = [
     "MOVE_PERIOD", "POINT_FRAMES", "WORLD_FROM_PAPER", "PathSamples", "Pose", "inverse_kinematics",
     "inverse_pose", "joint_rates", "link_poses", "move_path", "point3_drift", "point3_jacobian",
-    "point_positions", "pose", "pose_rates",
+    "point_positions", "pose", "pose_rates", "reachable",
 ]
 
 WORLD_FROM_PAPER = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
@@ -112,20 +112,32 @@ def inverse_kinematics(params: Parameters, p: np.ndarray,
     return inverse_pose(params, p, bucket_pitch).q
 
 
-def inverse_pose(params: Parameters, p: np.ndarray,
-                 bucket_pitch: float = BUCKET_PITCH) -> Pose:
+def reachable(params: Parameters, p: np.ndarray,
+              bucket_pitch: float = BUCKET_PITCH) -> np.ndarray:
+    """Which points ``p`` (N, 3) point 3 can be put at, within the joint limits: (N,) bool."""
+    return ~np.isnan(inverse_pose(params, p, bucket_pitch, strict=False).q).any(axis=1)
+
+
+def inverse_pose(params: Parameters, p: np.ndarray, bucket_pitch: float = BUCKET_PITCH,
+                 strict: bool = True) -> Pose:
     """``inverse_kinematics`` with the angles' cosines and sines, found from the same
-    triangles (eqs. 34-38) without further trigonometric calls."""
-    p = np.atleast_2d(np.asarray(p, dtype=float))
+    triangles (eqs. 34-38) without further trigonometric calls. With ``strict`` False,
+    a point out of reach or outside the limits gets nan angles instead of a ReachError."""
+    with np.errstate(divide="ignore", invalid="ignore"):  # faults are reported, not computed
+        return _inverse_pose(params, np.atleast_2d(np.asarray(p, dtype=float)), bucket_pitch,
+                             strict)
+
+
+def _inverse_pose(params: Parameters, p: np.ndarray, bucket_pitch: float,
+                  strict: bool) -> Pose:
     x3, y3, z3 = p[:, 0], p[:, 1], p[:, 2]
     l12, l23 = params.chain["l_12"], params.chain["l_23"]
     a, b = _foot(params)
     reach = np.hypot(x3, z3)
-    with np.errstate(divide="ignore", invalid="ignore"):  # reach 0 is reported just below
-        c1, s1 = x3 / reach, -z3 / reach  # theta1 = -atan2(z3, x3): eq. 36, corrected
+    c1, s1 = x3 / reach, -z3 / reach  # theta1 = -atan2(z3, x3): eq. 36, corrected
     d = np.hypot(x3 - a * c1, -z3 - a * s1)  # eq. 34
     r = np.hypot(d, y3 - b)  # eq. 35
-    _check_reach(p, reach - a, r, l12, l23)
+    out_of_reach = _check_reach(p, reach - a, r, l12, l23, strict)
     cos_shoulder = (l12**2 + r**2 - l23**2) / (2 * l12 * r)
     sin_shoulder = np.sqrt(1 - cos_shoulder**2)
     sin_rise, cos_rise = (y3 - b) / r, d / r
@@ -135,7 +147,8 @@ def inverse_pose(params: Parameters, p: np.ndarray,
     q[:, 1] = np.arccos(cos_shoulder) + np.arcsin(sin_rise)  # eq. 37
     q[:, 2] = np.arccos(cos_elbow) - np.pi  # eq. 38
     q[:, 3] = bucket_pitch - q[:, 2] - q[:, 1]  # eq. 39
-    _check_limits(params, q)
+    q[out_of_reach] = np.nan
+    q[_check_limits(params, q, strict)] = np.nan
     c2 = cos_shoulder * cos_rise - sin_shoulder * sin_rise
     s2 = sin_shoulder * cos_rise + cos_shoulder * sin_rise
     c3, s3 = -cos_elbow, -np.sqrt(1 - cos_elbow**2)  # theta3 in (-pi, 0)
@@ -146,8 +159,9 @@ def inverse_pose(params: Parameters, p: np.ndarray,
     return Pose(q, cos, sin)
 
 
-def _check_reach(p: np.ndarray, ahead: np.ndarray, r: np.ndarray, l12: float,
-                 l23: float) -> None:
+def _check_reach(p: np.ndarray, ahead: np.ndarray, r: np.ndarray, l12: float, l23: float,
+                 strict: bool) -> np.ndarray:
+    """Where point 3 is out of reach (N,); with ``strict``, a ReachError for the first."""
     reasons = (
         (~(ahead > 0), lambda i: "it is not ahead of the boom foot (point 1)"),
         (~(r < l12 + l23), lambda i: f"it is {r[i]:.4f} m from point 1, beyond the "
@@ -156,21 +170,24 @@ def _check_reach(p: np.ndarray, ahead: np.ndarray, r: np.ndarray, l12: float,
                                           f"folded arm's {abs(l12 - l23):.4f} m"),
     )
     for bad, why in reasons:
-        if bad.any():
+        if strict and bad.any():
             i = int(np.argmax(bad))
             raise ReachError(i, f"point 3 at {np.round(p[i], 4).tolist()} m is out of reach: "
                                 f"{why(i)}")
+    return np.logical_or.reduce([bad for bad, _ in reasons])
 
 
-def _check_limits(params: Parameters, q: np.ndarray) -> None:
+def _check_limits(params: Parameters, q: np.ndarray, strict: bool) -> np.ndarray:
+    """Where a joint is outside its limits (N,); with ``strict``, a ReachError for the first."""
     lower, upper = params.lower_limits, params.upper_limits
     bad = (q < lower) | (q > upper)
-    if bad.any():
+    if strict and bad.any():
         i, k = map(int, np.argwhere(bad)[0])
         raise ReachError(
             i, f"{JOINT_NAMES[k]} angle {np.degrees(q[i, k]):.2f} deg is outside "
             f"its limits [{np.degrees(lower[k]):.1f}, {np.degrees(upper[k]):.1f}] deg "
             f"(limits are an assumption of {params.path.name})")
+    return bad.any(axis=1)
 
 
 class _Arm(NamedTuple):

@@ -30,10 +30,11 @@ LINK_NAMES = ("base", "boom", "stick", "bucket")
 JOINT_NAMES = ("swing", "boom", "stick", "bucket")
 
 # Kinds of leaf: how a value is checked and converted to SI.
-_LENGTH, _ANGLE, _MASS, _SIGN, _INERTIA, _LIMITS, _POSITIVE = (
-    "length", "angle", "mass", "sign", "inertia", "limits", "positive")
+_LENGTH, _ANGLE, _MASS, _SIGN, _INERTIA, _LIMITS, _POSITIVE, _DIAMETER, _PRESSURE = (
+    "length", "angle", "mass", "sign", "inertia", "limits", "positive", "diameter", "pressure")
 _UNITS = {_LENGTH: "m", _ANGLE: "deg", _MASS: "kg", _SIGN: "1", _INERTIA: "kg m^2",
-          _LIMITS: "deg"}
+          _LIMITS: "deg", _DIAMETER: "mm", _PRESSURE: "MPa"}
+_SCALE = {_DIAMETER: 1e-3, _PRESSURE: 1e6}  # to SI
 _LEAF_KEYS = {"value", "unit", "symbol"}
 _LEAF_OPTIONAL = {"assumption", "note"}
 
@@ -44,18 +45,21 @@ def _fields(kind: str, *names: str) -> dict[str, str]:
 
 _LINK = {"mass": _MASS, "com_distance": _LENGTH, "com_angle": _ANGLE, "com_side": _SIGN,
          "inertia": _INERTIA}
+_CYLINDER = {**_fields(_DIAMETER, "bore", "rod"), **_fields(_LENGTH, "min_length", "max_length")}
 _SCHEMA: dict[str, Any] = {
     "gravity": (_POSITIVE, "m/s^2"),
     "chain": {**_fields(_LENGTH, "l_01", "l_12", "l_23", "l_34"), "delta_L3": _ANGLE},
     "links": dict.fromkeys(LINK_NAMES, _LINK),
     "cylinders": {
-        "swing": {**_fields(_LENGTH, "l_0C1", "l_0H1"), "delta_BA": _ANGLE},
-        "boom": {**_fields(_LENGTH, "l_1C2", "l_1H2"), **_fields(_ANGLE, "delta_L1", "delta_L2")},
+        "swing": {**_fields(_LENGTH, "l_0C1", "l_0H1"), "delta_BA": _ANGLE, **_CYLINDER},
+        "boom": {**_fields(_LENGTH, "l_1C2", "l_1H2"), **_fields(_ANGLE, "delta_L1", "delta_L2"),
+                 **_CYLINDER},
         "stick": {**_fields(_LENGTH, "l_2C3", "l_2H3"),
-                  **_fields(_ANGLE, "delta_BR1", "delta_BR2")},
+                  **_fields(_ANGLE, "delta_BR1", "delta_BR2"), **_CYLINDER},
         "bucket": {**_fields(_LENGTH, "l_3B1", "l_3B2", "l_B1H4", "l_B2H4", "l_C4B1"),
-                   **_fields(_ANGLE, "delta_C1", "delta_C2", "delta_C3")},
+                   **_fields(_ANGLE, "delta_C1", "delta_C2", "delta_C3"), **_CYLINDER},
     },
+    "circuit": {"relief_pressure": _PRESSURE, "toggle_threshold": (_POSITIVE, "m/rad")},
     "bucket": {"P_area": (_POSITIVE, "m^2"), **_fields(_LENGTH, "W_f", "W_r", "L_b")},
     "soil": {"density": (_POSITIVE, "kg/m^3")},
     "limits": dict.fromkeys(JOINT_NAMES, _LIMITS),
@@ -91,8 +95,10 @@ class Parameters:
     """A validated parameter file in SI units (m, rad, kg, kg m^2, kg/m^3, m/s^2).
 
     ``chain``, ``cylinders[name]``, ``bucket`` and ``drawing`` are keyed by the file's names,
-    which follow the paper's symbols (``l_01``, ``delta_L3``, ``l_B1H4``, ...).
-    ``limits[joint]`` is (lower, upper) in rad.
+    which follow the paper's symbols (``l_01``, ``delta_L3``, ``l_B1H4``, ...); each cylinder
+    also has ``bore`` and ``rod`` diameters and its ``min_length`` and ``max_length`` (m).
+    ``limits[joint]`` is (lower, upper) in rad; ``relief_pressure`` in Pa and
+    ``toggle_threshold`` in m/rad are the circuit's (assumptions).
     """
 
     path: Path
@@ -102,6 +108,8 @@ class Parameters:
     cylinders: dict[str, dict[str, float]]
     bucket: dict[str, float]
     soil_density: float
+    relief_pressure: float
+    toggle_threshold: float
     limits: dict[str, tuple[float, float]]
     drawing: dict[str, float]
 
@@ -164,6 +172,8 @@ def _build(path: Path, raw: dict[str, Any]) -> Parameters:
         raise ParameterError(f"schema: must be {SCHEMA_VERSION!r}, got {raw.get('schema')!r}")
     values = _section(_SCHEMA, {k: v for k, v in raw.items() if k != "schema"}, "")
     links = {name: _link(values["links"][name], f"links.{name}") for name in LINK_NAMES}
+    for name, cylinder in values["cylinders"].items():
+        _check_cylinder(cylinder, f"cylinders.{name}")
     return Parameters(
         path=path,
         gravity=values["gravity"],
@@ -172,6 +182,8 @@ def _build(path: Path, raw: dict[str, Any]) -> Parameters:
         cylinders=values["cylinders"],
         bucket=values["bucket"],
         soil_density=values["soil"]["density"],
+        relief_pressure=values["circuit"]["relief_pressure"],
+        toggle_threshold=values["circuit"]["toggle_threshold"],
         limits=values["limits"],
         drawing=values["drawing"],
     )
@@ -239,7 +251,15 @@ def _convert(kind: str, raw: Any, where: str) -> Any:
         return int(value)
     if value <= 0:
         raise ParameterError(f"{where}: must be positive, got {raw}")
-    return value
+    return value * _SCALE.get(kind, 1.0)
+
+
+def _check_cylinder(cylinder: dict[str, float], where: str) -> None:
+    if not cylinder["rod"] < cylinder["bore"]:
+        raise ParameterError(f"{where}.rod: the rod ({cylinder['rod'] * 1e3:g} mm) must be "
+                             f"thinner than the bore ({cylinder['bore'] * 1e3:g} mm)")
+    if not cylinder["min_length"] < cylinder["max_length"]:
+        raise ParameterError(f"{where}.min_length: must be below max_length")
 
 
 def inertia_tensor(products: list[float]) -> np.ndarray:

@@ -2,28 +2,61 @@
 
 CSV columns come first in this order, 1 swing, 2 boom, 3 stick, 4 bucket:
 t, q1-q4, qd1-qd4, qdd1-qdd4, tau1-tau4, length1-length4, force1-force4 (s, rad, rad/s,
-rad/s^2, N m, m, N). JSON is a list of objects with the same keys. The table and Markdown
-formats show angles in deg, lengths in m and forces in kN, and end with the peaks.
+rad/s^2, N m, m, N). Then the circuit's: pressure1-4 (Pa, working side), flow1-4 (m^3/s
+into the working side), power1-4 (W), and the feasibility flags, each by how much a limit is
+broken and 0 where it holds: stroke_excess1-4 (m), relief_excess1-4 (Pa) and
+toggle_excess1-4 (m/rad). JSON is a list of objects with the same keys. The table and
+Markdown formats show angles in deg, lengths in m, forces in kN and pressures in MPa, flag
+the broken limits per sample, and end with the peaks, energies and feasibility.
 """
 
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 
 import numpy as np
 
+from .circuit import Duty, Feasibility, Violation, duty, feasibility
 from .hydraulics import CYLINDERS
 from .operation import Operation
+from .parameters import Parameters
 
-__all__ = ["COLUMNS", "FORMATS", "format_operation", "peak_forces"]
+__all__ = ["COLUMNS", "FORMATS", "Report", "format_report", "peak_forces"]
 
 _QUANTITIES = ("q", "qd", "qdd", "tau", "length", "force")
-COLUMNS = ("t", *(f"{name}{k}" for name in _QUANTITIES for k in range(1, 5)))
+_CIRCUIT = ("pressure", "flow", "power")
+_FLAGS = ("stroke", "relief", "toggle")
+COLUMNS = ("t", *(f"{name}{k}" for name in _QUANTITIES for k in range(1, 5)),
+           *(f"{name}{k}" for name in _CIRCUIT for k in range(1, 5)),
+           *(f"{name}_excess{k}" for name in _FLAGS for k in range(1, 5)))
 FORMATS = ("table", "csv", "json", "markdown")
+_LITRES_PER_MINUTE = 60e3  # per m^3/s
 
 
-def _matrix(op: Operation) -> np.ndarray:
-    return np.column_stack([op.t, *(getattr(op, name) for name in _QUANTITIES)])
+@dataclass(frozen=True)
+class Report:
+    """An operation with its circuit duty and feasibility, ready to print."""
+
+    op: Operation
+    duty: Duty
+    feasibility: Feasibility
+
+    @classmethod
+    def of(cls, params: Parameters, op: Operation) -> Report:
+        load = duty(params, op)
+        return cls(op, load, feasibility(params, op, load))
+
+    @property
+    def violations(self) -> list[Violation]:
+        return self.feasibility.violations(self.op.t)
+
+
+def _matrix(report: Report) -> np.ndarray:
+    op, load, flags = report.op, report.duty, report.feasibility
+    return np.column_stack([op.t, *(getattr(op, name) for name in _QUANTITIES),
+                            *(getattr(load, name) for name in _CIRCUIT),
+                            *(getattr(flags, name) for name in _FLAGS)])
 
 
 def peak_forces(op: Operation) -> list[dict[str, float | str | None]]:
@@ -40,40 +73,61 @@ def peak_forces(op: Operation) -> list[dict[str, float | str | None]]:
     return rows
 
 
-def _csv(op: Operation) -> str:
+def energies(report: Report) -> tuple[np.ndarray, np.ndarray]:
+    """Per cylinder, the energy it delivers (J, >= 0) and the energy the load returns to it
+    (J, <= 0): trapezoidal integrals of max(P, 0) and min(P, 0) over time."""
+    power, t = report.duty.power, report.op.t
+    return (np.trapezoid(np.maximum(power, 0), t, axis=0),
+            np.trapezoid(np.minimum(power, 0), t, axis=0))
+
+
+def _csv(report: Report) -> str:
     lines = [",".join(COLUMNS)]
-    lines += (",".join(f"{x:.12g}" for x in row) for row in _matrix(op))
+    lines += (",".join(f"{x:.12g}" for x in row) for row in _matrix(report))
     return "\n".join(lines) + "\n"
 
 
-def _json(op: Operation) -> str:
-    rows = [dict(zip(COLUMNS, map(float, row), strict=True)) for row in _matrix(op)]
+def _json(report: Report) -> str:
+    rows = [dict(zip(COLUMNS, map(float, row), strict=True)) for row in _matrix(report)]
     return json.dumps(rows, indent=1) + "\n"
 
 
-def _human_rows(op: Operation) -> tuple[list[str], np.ndarray]:
-    header = ["t [s]"]
-    header += [f"{c} θ [deg]" for c in CYLINDERS]
-    header += [f"{c} l [m]" for c in CYLINDERS]
-    header += [f"{c} F [kN]" for c in CYLINDERS]
-    body = np.column_stack([op.t, np.degrees(op.q), op.length, op.force / 1e3])
-    return header, body
+def _flags(flags: Feasibility, i: int) -> str:
+    broken = [f"{CYLINDERS[k]}:{name}" for name in _FLAGS
+              for k in range(4) if getattr(flags, name)[i, k] > 0]
+    return " ".join(broken) or "-"
+
+
+def _human_rows(report: Report) -> tuple[list[str], list[list[str]]]:
+    op = report.op
+    header = ["t [s]", *(f"{c} θ [deg]" for c in CYLINDERS), *(f"{c} l [m]" for c in CYLINDERS),
+              *(f"{c} F [kN]" for c in CYLINDERS), *(f"{c} p [MPa]" for c in CYLINDERS),
+              "flags"]
+    columns = [(op.t[:, None], 3, 1.0), (op.q, 2, 180 / np.pi), (op.length, 4, 1.0),
+               (op.force, 3, 1e-3), (report.duty.pressure, 2, 1e-6)]
+    rows = []
+    for i in range(len(op.t)):
+        cells = [f"{x * scale:.{digits}f}" for values, digits, scale in columns
+                 for x in values[i]]
+        rows.append([*cells, _flags(report.feasibility, i)])
+    return header, rows
 
 
 def _fmt(x: float | None, digits: int, scale: float = 1.0) -> str:
     return "—" if x is None else f"{x * scale:.{digits}f}"
 
 
-def _summary_rows(op: Operation) -> list[list[str]]:
+_SUMMARY_HEADER = ["cylinder", "peak push [kN]", "at t [s]", "peak pull [kN]", "at t [s]",
+                   "peak p [MPa]", "peak |Q| [L/min]", "energy in [J]", "energy out [J]"]
+
+
+def _summary_rows(report: Report) -> list[list[str]]:
+    delivered, returned = energies(report)
+    pressure, flow = report.duty.pressure.max(axis=0), np.abs(report.duty.flow).max(axis=0)
     return [[p["cylinder"], _fmt(p["push"], 3, 1e-3), _fmt(p["t_push"], 3),
-             _fmt(p["pull"], 3, 1e-3), _fmt(p["t_pull"], 3)] for p in peak_forces(op)]
-
-
-_SUMMARY_HEADER = ["cylinder", "peak push [kN]", "at t [s]", "peak pull [kN]", "at t [s]"]
-
-
-def _digits(column: int) -> int:
-    return 3 if column == 0 else 2 if column <= 4 else 4 if column <= 8 else 3
+             _fmt(p["pull"], 3, 1e-3), _fmt(p["t_pull"], 3), _fmt(pressure[k], 2, 1e-6),
+             _fmt(flow[k], 2, _LITRES_PER_MINUTE), _fmt(delivered[k], 1),
+             _fmt(returned[k], 1)] for k, p in enumerate(peak_forces(report.op))]
 
 
 def _aligned(header: list[str], rows: list[list[str]]) -> str:
@@ -90,21 +144,28 @@ def _markdown(header: list[str], rows: list[list[str]]) -> str:
     return "\n".join(out + ["| " + " | ".join(r) + " |" for r in rows])
 
 
-def _human(op: Operation, title: str, markdown: bool) -> str:
-    header, body = _human_rows(op)
-    rows = [[f"{x:.{_digits(i)}f}" for i, x in enumerate(row)] for row in body]
+def _feasibility_text(report: Report) -> str:
+    violations = report.violations
+    if not violations:
+        return "Feasible: every cylinder within its stroke, below relief and clear of toggle."
+    return "Infeasible:\n" + "\n".join(f"- {v.describe()}" for v in violations)
+
+
+def _human(report: Report, title: str, markdown: bool) -> str:
     render = _markdown if markdown else _aligned
     heading = f"## {title}" if markdown else title
-    summary = "Peak cylinder forces (push > 0 extends the cylinder, pull < 0 retracts it)"
-    return (f"{heading}\n\n{render(header, rows)}\n\n"
-            f"{'### ' if markdown else ''}{summary}\n\n"
-            f"{render(_SUMMARY_HEADER, _summary_rows(op))}\n")
+    sub = "### " if markdown else ""
+    summary = ("Peaks and energies (push > 0 extends the cylinder, pull < 0 retracts it; "
+               "p and Q on the working side)")
+    return (f"{heading}\n\n{render(*_human_rows(report))}\n\n{sub}{summary}\n\n"
+            f"{render(_SUMMARY_HEADER, _summary_rows(report))}\n\n"
+            f"{_feasibility_text(report)}\n")
 
 
-def format_operation(op: Operation, fmt: str, title: str = "") -> str:
-    """The operation as text in ``fmt``: table, csv, json or markdown."""
+def format_report(report: Report, fmt: str, title: str = "") -> str:
+    """The report as text in ``fmt``: table, csv, json or markdown."""
     if fmt == "csv":
-        return _csv(op)
+        return _csv(report)
     if fmt == "json":
-        return _json(op)
-    return _human(op, title, markdown=fmt == "markdown")
+        return _json(report)
+    return _human(report, title, markdown=fmt == "markdown")

@@ -29,7 +29,7 @@ def test_forces_csv_is_the_move_operation_in_si(capsys, move):
     rows = list(csv.reader(io.StringIO(out)))
     assert rows[0][:25] == CSV_COLUMNS
     values = np.array(rows[1:], dtype=float)
-    assert values.shape == (301, 25)
+    assert values.shape == (301, 25 + 6 * 4)  # then pressures, flows, powers and flags
     np.testing.assert_allclose(values[[0, -1], 0], [0.0, 3.0])
     np.testing.assert_allclose(values[:, 21:25], move.force, rtol=1e-11)
     np.testing.assert_allclose(values[:, 1:5], move.q, rtol=1e-11)
@@ -50,7 +50,7 @@ def test_human_formats_name_cylinders_and_end_with_peaks(capsys, fmt, move):
     assert status == 0
     for name in ("swing", "boom", "stick", "bucket"):
         assert f"{name} F [kN]" in out
-    summary = out[out.index("Peak cylinder forces"):]
+    summary = out[out.index("Peaks and energies"):]
     boom_peak = move.force[:, 1].max() / 1e3
     assert f"{boom_peak:.3f}" in summary
     assert ("| ---:" in out or "|---:" in out) == (fmt == "markdown")

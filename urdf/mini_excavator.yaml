@@ -48,22 +48,38 @@ links:
     com_side: {value: 1, unit: "1", symbol: "sign(α_4)", assumption: "the shell bulges to the +y side of the pin-to-tooth chord, below it in the carry pose, so that it holds the soil"}
     inertia: {value: [1.46, 3.03, 2.30, -0.08, 0, 0], unit: kg m^2, symbol: I_4}
 
-# Table 1: the cylinder triangles of Figure 2 (eqs. 20-29).
+# Table 1: the cylinder triangles of Figure 2 (eqs. 20-29). Bore, rod and the pin-to-pin
+# lengths at the end stops are not in the paper: they are assumptions for a 1.5-2 t machine
+# (the README says where their orders of magnitude come from). The end stops are the lengths
+# of eqs. 20-29 at the joint limits, rounded outwards to 5 mm: the limits are where the
+# cylinders bottom out.
 cylinders:
   swing:
     l_0C1: {value: 0.86, unit: m, symbol: l_0C1}
     l_0H1: {value: 0.27, unit: m, symbol: l_0H1}
     delta_BA: {value: 98.09, unit: deg, symbol: δ_BA}
+    bore: {value: 60, unit: mm, symbol: D_1, assumption: "swing cylinders of 1.5-2 t machines: 55-65 mm"}
+    rod: {value: 30, unit: mm, symbol: d_1, assumption: "rod about half the bore"}
+    min_length: {value: 0.665, unit: m, symbol: l_1 min, assumption: "eq. 21 at the swing limit"}
+    max_length: {value: 1.120, unit: m, symbol: l_1 max, assumption: "eq. 21 at the swing limit"}
   boom:
     l_1C2: {value: 0.30, unit: m, symbol: l_1C2}
     l_1H2: {value: 0.93, unit: m, symbol: l_1H2}
     delta_L1: {value: 36.40, unit: deg, symbol: δ_L1}
     delta_L2: {value: 16.73, unit: deg, symbol: δ_L2}
+    bore: {value: 70, unit: mm, symbol: D_2, assumption: "boom cylinders of 1.5-2 t machines: 65-75 mm"}
+    rod: {value: 40, unit: mm, symbol: d_2, assumption: "rod a little over half the bore, for buckling"}
+    min_length: {value: 0.725, unit: m, symbol: l_2 min, assumption: "eq. 23 at the boom limit"}
+    max_length: {value: 1.180, unit: m, symbol: l_2 max, assumption: "eq. 23 at the boom limit"}
   stick:
     l_2C3: {value: 1.22, unit: m, symbol: l_2C3}
     l_2H3: {value: 0.28, unit: m, symbol: l_2H3}
     delta_BR1: {value: 34.62, unit: deg, symbol: δ_BR1}
     delta_BR2: {value: 145.59, unit: deg, symbol: δ_BR2}
+    bore: {value: 60, unit: mm, symbol: D_3, assumption: "arm cylinders of 1.5-2 t machines: 55-65 mm"}
+    rod: {value: 35, unit: mm, symbol: d_3, assumption: "rod a little over half the bore"}
+    min_length: {value: 0.985, unit: m, symbol: l_3 min, assumption: "eq. 25 at the stick limit"}
+    max_length: {value: 1.480, unit: m, symbol: l_3 max, assumption: "eq. 25 at the stick limit"}
   bucket:
     l_3B1: {value: 0.16, unit: m, symbol: l_3B1}
     l_3B2: {value: 0.15, unit: m, symbol: l_3B2}
@@ -73,6 +89,15 @@ cylinders:
     delta_C1: {value: 2.95, unit: deg, symbol: δ_C1}
     delta_C2: {value: 97.49, unit: deg, symbol: δ_C2}
     delta_C3: {value: 12.62, unit: deg, symbol: δ_C3}
+    bore: {value: 60, unit: mm, symbol: D_4, assumption: "bucket cylinders of 1.5-2 t machines: 50-60 mm"}
+    rod: {value: 35, unit: mm, symbol: d_4, assumption: "rod a little over half the bore"}
+    min_length: {value: 0.780, unit: m, symbol: l_4 min, assumption: "eq. 29 at the bucket limit"}
+    max_length: {value: 1.185, unit: m, symbol: l_4 max, assumption: "eq. 29 at the bucket limit"}
+
+# The hydraulic circuit: not in the paper.
+circuit:
+  relief_pressure: {value: 21, unit: MPa, symbol: p_relief, assumption: "main relief of 1.5-2 t machines: 20-24 MPa"}
+  toggle_threshold: {value: 0.02, unit: m/rad, symbol: "|dl/dq| min", assumption: "a cylinder whose lever arm |dl/dq| is under 2 cm needs over 50 times the joint torque in N: near toggle"}
 
 # Section LOAD ON THE BUCKET (eqs. 30-31): SAE J296 / CECE bucket dimensions and the soil.
 bucket:
@@ -89,7 +114,7 @@ limits:
   swing: {value: [-60, 60], unit: deg, symbol: θ_1, assumption: "typical boom-swing range of a 1.5-2 t machine"}
   boom: {value: [-30, 70], unit: deg, symbol: θ_2, assumption: "boom from below grade to high lift; eq. 22 keeps α_L inside (0, 180) deg"}
   stick: {value: [-155, -30], unit: deg, symbol: θ_3, assumption: "stick from folded to reached-out; eq. 24 keeps α_BR inside (0, 180) deg"}
-  bucket: {value: [-170, -40], unit: deg, symbol: θ_4, assumption: "bucket from full curl to dump; eqs. 26-28 close the six-bar linkage over it"}
+  bucket: {value: [-170, 0], unit: deg, symbol: θ_4, assumption: "bucket from full curl to in line with the stick; eqs. 26-28 close the six-bar linkage over it"}
 
 # Where the cylinder pins sit on their bodies, for drawing only. Eqs. 20-29 fix only the angle
 # between the two sides of each triangle; these fix one side's direction on its body, in the

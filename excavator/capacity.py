@@ -1,0 +1,106 @@
+"""Static capacity: hydraulic lift capacity (ISO 10567 style) and the static force envelope.
+
+Both hold the arm still, so the joint torques are gravity's alone, g(q) = rnea(q, 0, 0),
+computed in one batch. Tipping is not included: the paper gives no undercarriage mass.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .circuit import areas
+from .dynamics import inverse_dynamics
+from .hydraulics import CYLINDERS, cylinder_forces, cylinder_lengths
+from .kinematics import inverse_kinematics, point3_jacobian, reachable
+from .model import ExcavatorModel
+
+__all__ = ["Envelope", "LiftChart", "envelope", "lift_chart"]
+
+LIFT_BUCKET_PITCH = -np.pi
+"""theta2 + theta3 + theta4 while lifting (rad): the bucket level, as in the move (eq. 39)."""
+
+
+def _static_forces(model: ExcavatorModel, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Cylinder forces (N) holding poses ``q`` still, and the length Jacobian (m/rad)."""
+    zero = np.zeros_like(q)
+    tau = inverse_dynamics(model, q, zero, zero)
+    _, dl_dq = cylinder_lengths(model.params, q)
+    return cylinder_forces(tau, dl_dq), dl_dq
+
+
+@dataclass(frozen=True)
+class LiftChart:
+    """Hydraulic lift capacity (kg) at a grid of bucket-pin positions in the vertical plane
+    ahead of the machine: ``capacity[i, j]`` at ``height[i]``, ``reach[j]`` (m, from the swing
+    axis and the swing pin's height); nan where the pin cannot go. ``limit[i, j]`` names the
+    cylinder that limits it."""
+
+    reach: np.ndarray
+    height: np.ndarray
+    capacity: np.ndarray
+    limit: np.ndarray
+
+
+def lift_chart(model: ExcavatorModel, reach: np.ndarray, height: np.ndarray) -> LiftChart:
+    """The largest load hanging from the bucket pin (point 3) that the boom and stick
+    cylinders hold at relief pressure, pushing (cap side) or pulling (rod side).
+
+    A load m adds m g dy3/dq to the holding torques, so each cylinder's force is
+    F = F_0 + m F_1: linear in m, and the capacity is the largest m within
+    -p A_ann <= F <= p A_cap for both cylinders. ``model`` should carry no payload.
+    """
+    params = model.params
+    rr, hh = np.meshgrid(reach, height)
+    points = np.column_stack([rr.ravel(), hh.ravel(), np.zeros(rr.size)])
+    capacity = np.full(rr.size, np.nan)
+    limit = np.full(rr.size, "", dtype=object)
+    inside = reachable(params, points, LIFT_BUCKET_PITCH)
+    if inside.any():
+        q = inverse_kinematics(params, points[inside], LIFT_BUCKET_PITCH)
+        held, dl_dq = _static_forces(model, q)
+        per_kg = params.gravity * point3_jacobian(params, q)[:, 1, :] / dl_dq[:, :3]
+        cap, annulus = areas(params)
+        mass = np.full((len(q), 2), np.inf)
+        for column, k in enumerate((1, 2)):  # boom, stick
+            bound = np.where(per_kg[:, k] > 0, params.relief_pressure * cap[k],
+                             -params.relief_pressure * annulus[k])
+            with np.errstate(divide="ignore"):
+                mass[:, column] = np.where(per_kg[:, k] != 0,
+                                           (bound - held[:, k]) / per_kg[:, k], np.inf)
+        capacity[inside] = np.maximum(mass.min(axis=1), 0.0)
+        limit[inside] = np.where(mass[:, 0] <= mass[:, 1], CYLINDERS[1], CYLINDERS[2])
+    return LiftChart(np.asarray(reach), np.asarray(height), capacity.reshape(rr.shape),
+                     limit.reshape(rr.shape))
+
+
+@dataclass(frozen=True)
+class Envelope:
+    """Static cylinder forces (N) over a grid of poses: ``q`` (M, 4) rad and ``force``
+    (M, 4). ``worst_push[k]`` and ``worst_pull[k]`` index the poses of cylinder k's largest
+    push and pull."""
+
+    q: np.ndarray
+    force: np.ndarray
+
+    @property
+    def worst_push(self) -> np.ndarray:
+        return np.argmax(self.force, axis=0)
+
+    @property
+    def worst_pull(self) -> np.ndarray:
+        return np.argmin(self.force, axis=0)
+
+
+def envelope(model: ExcavatorModel, points: int = 100) -> Envelope:
+    """Static forces, gravity and payload, at points^3 poses: boom, stick and bucket each over
+    ``points`` angles evenly spaced within their limits, the swing at 0. Gravity acts along
+    the swing axis, so the swing cylinder's static force is zero at every swing angle."""
+    params = model.params
+    axes = [np.linspace(params.lower_limits[k], params.upper_limits[k], points)
+            for k in (1, 2, 3)]
+    grid = np.meshgrid(*axes, indexing="ij")
+    q = np.column_stack([np.zeros(grid[0].size), *(g.ravel() for g in grid)])
+    force, _ = _static_forces(model, q)
+    return Envelope(q, force)
