@@ -1,0 +1,201 @@
+"""The circuit beyond the paper: pressures, flows, power, feasibility, digging forces, lift
+capacity, the static envelope and plots, each checked against its definition."""
+
+import json
+import os
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import excavator
+from excavator.capacity import envelope, lift_chart
+from excavator.circuit import duty
+from excavator.cli import main
+from excavator.kinematics import WORLD_FROM_PAPER
+from excavator.tables import Report, energies
+
+BORES_MM = {"swing": (60, 30), "boom": (70, 40), "stick": (60, 35), "bucket": (60, 35)}
+
+
+def _areas_by_hand():
+    cap = np.array([np.pi / 4 * (d / 1e3) ** 2 for d, _ in BORES_MM.values()])
+    annulus = np.array([np.pi / 4 * ((d / 1e3) ** 2 - (r / 1e3) ** 2)
+                        for d, r in BORES_MM.values()])
+    return cap, annulus
+
+
+def test_pressure_flow_and_power_follow_their_definitions(params, move):
+    load = duty(params, move)
+    cap, annulus = _areas_by_hand()
+    pushing = move.force >= 0
+    working = np.where(pushing, cap, annulus)
+    np.testing.assert_allclose(load.pressure * working, np.abs(move.force), rtol=1e-12)
+    np.testing.assert_allclose(load.flow, np.where(pushing, 1, -1) * working * move.rate,
+                               rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(load.power, move.force * move.rate, rtol=1e-12)
+    assert (load.pressure >= 0).all()
+
+
+def test_energy_over_a_period_balances(params, move):
+    delivered, returned = energies(Report.of(params, move))
+    assert (delivered >= 0).all() and (returned <= 0).all()
+    # the path is periodic and the model conservative: all cylinders together net zero
+    assert abs((delivered + returned).sum()) < 1e-9 * delivered.sum()
+
+
+def _tip_force_by_hand(params, q, joint, radius_from):
+    """Relief pressure x cap area x lever arm (differences of the drawn pin distance) / radius."""
+    cap, _ = _areas_by_hand()
+    h = 1e-6
+    step = np.zeros(4)
+    step[joint] = h
+    ends = [("C3", "H3"), ("C4", "H4")][joint - 2]
+
+    def length(x):
+        p = excavator.pin_points(params, x[None])
+        return np.linalg.norm(p[ends[1]] - p[ends[0]])
+
+    lever = (length(q + step) - length(q - step)) / (2 * h)
+    poses = excavator.link_poses(params, q[None])
+    tip = poses["bucket"][1][0] + poses["bucket"][0][0] @ [params.chain["l_34"], 0, 0]
+    centre = poses[radius_from][1][0]
+    return 21e6 * cap[joint] * abs(lever) / np.linalg.norm(tip - centre)
+
+
+def test_iso_6015_forces_at_one_pose_by_hand(capsys, params):
+    assert main(["digging-forces", "--format", "json", "--samples", "11"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    breakout = result["breakout_curve"]
+    q = np.array([0.3, 0.6, -1.6, np.radians(breakout["bucket_angle"][4])])
+    assert breakout["force"][4] == pytest.approx(
+        _tip_force_by_hand(params, q, 3, "bucket"), rel=1e-7)
+    tearout = result["tearout_curve"]
+    q = np.array([0.3, 0.6, np.radians(tearout["stick_angle"][7]), 0.0])
+    assert tearout["force"][7] == pytest.approx(
+        _tip_force_by_hand(params, q, 2, "stick"), rel=1e-7)
+    assert result["bucket_breakout"] == max(breakout["force"])
+    assert result["arm_tearout"] == max(tearout["force"])
+
+
+def _cylinder(name, key, value):
+    def edit(raw):
+        raw["cylinders"][name][key]["value"] = value
+    return edit
+
+
+def _circuit(key, value):
+    def edit(raw):
+        raw["circuit"][key]["value"] = value
+    return edit
+
+
+@pytest.mark.parametrize(("edit", "column", "message"), [
+    (_cylinder("boom", "max_length", 1.09), "stroke_excess2", "boom cylinder outside its stroke"),
+    (_circuit("relief_pressure", 3), "relief_excess2", "boom cylinder above relief pressure"),
+    (_circuit("toggle_threshold", 0.15), "toggle_excess4", "bucket cylinder near toggle"),
+])
+def test_each_flag_is_raised_and_strict_fails(capsys, edited_params, tmp_path, edit, column,
+                                              message):
+    path = edited_params(edit)
+    out_file = tmp_path / "forces.json"
+    status = main(["forces", "--params", str(path), "--format", "json", "--strict",
+                   "--output", str(out_file)])
+    err = capsys.readouterr().err
+    assert status == 1
+    assert message in err and "from t = " in err and "by up to" in err
+    rows = json.loads(out_file.read_text())  # the data is written all the same
+    assert max(row[column] for row in rows) > 0
+    assert main(["forces", "--params", str(path), "--format", "csv"]) == 0  # not strict
+
+
+def test_default_move_is_feasible_under_strict(capsys):
+    assert main(["forces", "--strict"]) == 0
+    assert "Feasible: every cylinder" in capsys.readouterr().out
+
+
+def test_envelope_worst_static_force_is_rnea_at_that_pose(loaded):
+    result = envelope(loaded, 20)
+    assert len(result.q) == 20**3
+    for k in (1, 2, 3):
+        for index in (result.worst_push[k], result.worst_pull[k]):
+            q = result.q[index]
+            tau = pin.rnea(loaded.model, loaded.data, q, np.zeros(4), np.zeros(4))
+            _, dl_dq = excavator.cylinder_lengths(loaded.params, q[None])
+            assert result.force[index, k] == pytest.approx(tau[k] / dl_dq[0, k], rel=1e-9)
+    assert np.abs(result.force[:, 0]).max() < 1e-9  # gravity is along the swing axis
+
+
+def test_lift_capacity_puts_the_limiting_cylinder_at_relief(unloaded):
+    params = unloaded.params
+    chart = lift_chart(unloaded, np.array([2.0]), np.array([0.5]))
+    mass = chart.capacity[0, 0]
+    q = excavator.inverse_kinematics(params, [[2.0, 0.5, 0.0]])[0]
+    model, data = unloaded.model, unloaded.data
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    jac = pin.getFrameJacobian(model, data, model.getFrameId("point_3"),
+                               pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3]
+    tau = pin.rnea(model, data, q, np.zeros(4), np.zeros(4)) - jac.T @ (mass * model.gravity.linear)
+    _, dl_dq = excavator.cylinder_lengths(params, q[None])
+    force = tau / dl_dq[0]
+    cap, annulus = _areas_by_hand()
+    low, high = -21e6 * annulus, 21e6 * cap
+    limiting = excavator.CYLINDERS.index(chart.limit[0, 0])
+    assert min(abs(force[limiting] - high[limiting]), abs(force[limiting] - low[limiting])) < 1e-6
+    for k in (1, 2):
+        assert low[k] - 1e-6 <= force[k] <= high[k] + 1e-6
+    assert WORLD_FROM_PAPER.T @ model.gravity.linear == pytest.approx([0, -9.81, 0])
+
+
+def test_lift_chart_and_envelope_commands(capsys, tmp_path):
+    assert main(["lift-chart", "--format", "json"]) == 0
+    chart = json.loads(capsys.readouterr().out)
+    assert len(chart["capacity"]) == len(chart["height"])
+    assert main(["envelope", "--grid", "10", "--format", "json"]) == 0
+    worst = json.loads(capsys.readouterr().out)
+    assert worst["poses"] == 1000 and {r["cylinder"] for r in worst["worst"]} >= {"boom"}
+    assert main(["envelope", "--grid", "1"]) == 2
+    assert capsys.readouterr().err.count("\n") == 1
+
+
+def _need_matplotlib():
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        if os.environ.get("CI"):
+            pytest.fail("matplotlib is missing in CI: the test extra must bring it")
+        pytest.skip("matplotlib is not installed")
+
+
+def test_plots_are_written_and_are_images(capsys, tmp_path):
+    _need_matplotlib()
+    from PIL import Image
+
+    assert main(["plot", "--output", str(tmp_path)]) == 0
+    names = sorted(p.name for p in tmp_path.iterdir())
+    assert names == ["digging_forces.png", "fig6_joint_angles.png",
+                     "fig7_cylinder_forces_loaded.png", "fig8_unloaded_torques_forces.png",
+                     "pressures.png"]
+    for name in names:
+        image = np.asarray(Image.open(tmp_path / name).convert("L"))
+        assert image.shape[0] > 300 and image.shape[1] > 500
+        assert image.std() > 5  # not a blank page
+
+
+def test_envelope_heat_map(tmp_path):
+    _need_matplotlib()
+    target = tmp_path / "envelope.png"
+    assert main(["envelope", "--grid", "12", "--plot", str(target)]) == 0
+    assert target.stat().st_size > 10_000
+
+
+@pytest.mark.parametrize(("edit", "message"), [
+    (_cylinder("stick", "rod", 70), "cylinders.stick.rod: the rod (70 mm) must be thinner"),
+    (_cylinder("boom", "min_length", 1.5), "cylinders.boom.min_length: must be below"),
+    (_circuit("relief_pressure", -1), "circuit.relief_pressure.value: must be positive"),
+])
+def test_bad_cylinder_data_is_one_line(edited_params, edit, message):
+    with pytest.raises(excavator.ParameterError, match=message.replace("(", r"\(").replace(
+            ")", r"\)")):
+        excavator.load_parameters(edited_params(edit))
