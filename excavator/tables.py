@@ -61,11 +61,14 @@ def _matrix(report: Report) -> np.ndarray:
 
 def peak_forces(op: Operation) -> list[dict[str, float | str | None]]:
     """Per cylinder: the peak push (largest F > 0) and pull (most negative F < 0), in N, and
-    the times (s) they occur; None where the cylinder never pushes, or never pulls."""
+    the first times (s) they are reached, to 1e-9 relative (the move repeats itself every
+    1.5 s, so its peaks come in equal pairs); None where the cylinder never pushes, or never
+    pulls."""
     rows = []
     for k, name in enumerate(CYLINDERS):
         f = op.force[:, k]
-        i, j = int(np.argmax(f)), int(np.argmin(f))
+        tie = 1e-9 * np.abs(f).max()
+        i, j = int(np.argmax(f >= f.max() - tie)), int(np.argmax(f <= f.min() + tie))
         push = (float(f[i]), float(op.t[i])) if f[i] > 0 else (None, None)
         pull = (float(f[j]), float(op.t[j])) if f[j] < 0 else (None, None)
         rows.append({"cylinder": name, "push": push[0], "t_push": push[1],
