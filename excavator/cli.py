@@ -50,6 +50,17 @@ def _number(check: Callable[[float], bool], what: str) -> Callable[[str], float]
 
 
 _positive = _number(lambda x: x > 0, "a positive number")
+_real = _number(lambda x: True, "a number")
+
+
+def _numbers(count: int, parse: Callable[[str], float], what: str) -> Callable[[str], list]:
+    def parse_all(text: str) -> list[float]:
+        parts = text.split(",")
+        if len(parts) != count:
+            raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}")
+        return [parse(part) for part in parts]
+    parse_all.__name__ = what
+    return parse_all
 _non_negative = _number(lambda x: x >= 0, "a non-negative number")
 
 
@@ -102,6 +113,12 @@ def _parser() -> argparse.ArgumentParser:
                         help="duration in s (default: 3, one period of the path)")
     forces.add_argument("--format", choices=("table", "csv", "json", "markdown"),
                         default="table", help="output format (default: table)")
+    forces.add_argument("--trajectory", metavar="FILE", type=Path,
+                        help="your own operation instead of the move: a CSV of t,x3,y3,z3,pitch "
+                        "or t,q1,q2,q3,q4 (SI), optionally with fx,fy,fz")
+    forces.add_argument("--tip-force", metavar="FX,FY,FZ", default=None,
+                        type=_numbers(3, _real, "three numbers FX,FY,FZ"),
+                        help="force on the machine at the tooth tip, N in frame I (y up)")
     forces.add_argument("--strict", action="store_true",
                         help="exit 1 if a cylinder leaves its stroke, exceeds relief pressure "
                         "or nears toggle (the table is written all the same)")
@@ -156,6 +173,26 @@ def _parser() -> argparse.ArgumentParser:
     plot.add_argument("--payload", choices=("sae", "cece", "none"), default="sae")
     plot.add_argument("--output", metavar="DIR", type=Path, required=True,
                       help="folder for the PNGs")
+    simulate = sub.add_parser("simulate", parents=[machine],
+                              help="track the move operation under cylinder forces (ABA)")
+    simulate.add_argument("--controller-payload", choices=("sae", "cece", "none"),
+                          help="payload the controller's model assumes (default: the plant's)")
+    simulate.add_argument("--gains", metavar="KP,KD", default=[400.0, 40.0],
+                          type=_numbers(2, _non_negative, "two numbers KP,KD"),
+                          help="PD gains on every joint, 1/s^2 and 1/s (default: 400,40)")
+    simulate.add_argument("--perturb", metavar="DEG", type=_real, default=2.0,
+                          help="start each joint this far off the path (default: 2)")
+    simulate.add_argument("--duration", metavar="S", type=_positive, default=3.0,
+                          help="simulated time (default: 3)")
+    simulate.add_argument("--dt", metavar="S", type=_positive, default=1e-3,
+                          help="control and integration step (default: 0.001)")
+    simulate.add_argument("--integrator", choices=("rk4", "euler"), default="rk4",
+                          help="RK4, or semi-implicit Euler for long runs (default: rk4)")
+    simulate.add_argument("--format", choices=("table", "csv", "json", "markdown"),
+                          default="table")
+    simulate.add_argument("--html", metavar="FILE", type=Path,
+                          help="also write a playback page of the simulated motion")
+    _output_option(simulate)
     play = sub.add_parser("play", help="play the loaded move operation in the browser (meshcat)")
     play.add_argument("--params", metavar="FILE", type=Path,
                       help="parameter file (default: the paper's machine)")
@@ -186,15 +223,27 @@ class _Output(NamedTuple):
 
 
 def _forces(args: argparse.Namespace) -> _Output:
+    import numpy as np
+
     from .operation import move_operation
     from .tables import Report, format_report
 
     model = _model(args)
-    report = Report.of(model.params,
-                       move_operation(model, args.samples, args.duration, args.method))
     method = "" if args.method == "rnea" else f", method {args.method}"
-    title = (f"Loaded move operation (eq. 33): {args.samples} samples over {args.duration:g} s, "
-             f"payload {model.payload_mass:.2f} kg, {model.params.path.name}{method}")
+    tip = None if args.tip_force is None else np.array(args.tip_force)
+    if args.trajectory is None:
+        op = move_operation(model, args.samples, args.duration, args.method, tip)
+        what = (f"Loaded move operation (eq. 33): {args.samples} samples over "
+                f"{args.duration:g} s")
+    else:
+        from .trajectory import load_trajectory, trajectory_operation
+
+        op = trajectory_operation(model, load_trajectory(args.trajectory), args.method, tip)
+        what = f"Trajectory {args.trajectory.name}: {len(op.t)} samples"
+    report = Report.of(model.params, op)
+    extra = "" if tip is None else f", tip force {args.tip_force} N"
+    title = (f"{what}, payload {model.payload_mass:.2f} kg, {model.params.path.name}"
+             f"{method}{extra}")
     failures = [f"infeasible: {v.describe()}" for v in report.violations] if args.strict else []
     return _Output(format_report(report, args.format, title), failures)
 
@@ -282,6 +331,47 @@ def _envelope(args: argparse.Namespace) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _simulate(args: argparse.Namespace) -> str:
+    import time
+
+    import numpy as np
+
+    from .model import load_model
+    from .simulation import ComputedTorque, move_reference, simulate
+    from .tables import format_simulation
+
+    plant = _model(args)
+    controller_payload = args.controller_payload or (
+        args.payload if args.payload_mass is None else args.payload_mass)
+    controller = ComputedTorque(load_model(plant.params, controller_payload, args.soil_density),
+                                *args.gains)
+    steps = round(args.duration / args.dt)
+    if steps < 1:
+        raise ValueError(f"--dt {args.dt:g} s is longer than --duration {args.duration:g} s")
+    reference = move_reference(plant.params, args.dt, steps)
+    offset = np.radians(args.perturb)
+    started = time.perf_counter()
+    sim = simulate(plant, controller, reference, reference.q[0] + offset, reference.qd[0],
+                   steps, args.integrator)
+    wall = time.perf_counter() - started
+    if args.html is not None:
+        from .viewer import animate
+
+        animate(plant, sim.operation(), html=args.html, title="excavator: simulated move")
+    late = sim.t >= 1.0
+    summary = (f"point-3 error: {1e3 * sim.error[0]:.2f} mm at start, "
+               + (f"{1e3 * sim.error[late].max():.4f} mm at most after 1 s, " if late.any()
+                  else "")
+               + f"{1e3 * sim.error[-1]:.4f} mm at the end. "
+               f"Simulated {sim.t[-1]:g} s in {wall:.2f} s ({sim.t[-1] / wall:.2f} simulated "
+               "seconds per wall second).")
+    title = (f"Simulated move operation: plant payload {plant.payload_mass:.2f} kg, controller "
+             f"payload {controller.model.payload_mass:.2f} kg, gains {args.gains[0]:g},"
+             f"{args.gains[1]:g}, start {args.perturb:g} deg off, dt {args.dt:g} s, "
+             f"{args.integrator}")
+    return format_simulation(sim, args.format, title, summary)
+
+
 def _plot(args: argparse.Namespace) -> str:
     from .digging import digging_forces
     from .model import load_model
@@ -353,7 +443,7 @@ def _bench(args: argparse.Namespace) -> str:
 
 _COMMANDS = {"forces": _forces, "urdf": _urdf, "payload": _payload, "play": _play,
              "bench": _bench, "digging-forces": _digging_forces, "lift-chart": _lift_chart,
-             "envelope": _envelope, "plot": _plot}
+             "envelope": _envelope, "plot": _plot, "simulate": _simulate}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

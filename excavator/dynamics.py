@@ -43,7 +43,7 @@ def inverse_dynamics(model: ExcavatorModel, q: np.ndarray, qd: np.ndarray,
         return _formulation(model, method, q, qd, qdd)
     tau = pin.rneaInParallel(model.threads, model.pool, np.asfortranarray(q.T),
                              np.asfortranarray(qd.T), np.asfortranarray(qdd.T))
-    return tau.T  # (N, 4), a view: no copy
+    return tau.reshape(model.model.nv, -1).T  # (N, 4) even for N = 1, a view: no copy
 
 
 def formulation_chain(model: ExcavatorModel):

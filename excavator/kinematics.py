@@ -22,7 +22,7 @@ if TYPE_CHECKING:
 __all__ = [
     "MOVE_PERIOD", "POINT_FRAMES", "WORLD_FROM_PAPER", "PathSamples", "Pose", "inverse_kinematics",
     "inverse_pose", "joint_rates", "link_poses", "move_path", "point3_drift", "point3_jacobian",
-    "point_positions", "pose", "pose_rates", "reachable",
+    "point_positions", "pose", "pose_rates", "reachable", "tip_force_torques", "tip_jacobian",
 ]
 
 WORLD_FROM_PAPER = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
@@ -277,9 +277,12 @@ def joint_rates(params: Parameters, q: np.ndarray, pd: np.ndarray,
     return pose_rates(params, pose(q), pd, pdd)
 
 
-def pose_rates(params: Parameters, pose: Pose, pd: np.ndarray,
-               pdd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``joint_rates`` at a Pose, whose cosines and sines it reuses."""
+def pose_rates(params: Parameters, pose: Pose, pd: np.ndarray, pdd: np.ndarray,
+               pitch_rate: np.ndarray | float = 0.0,
+               pitch_accel: np.ndarray | float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """``joint_rates`` at a Pose, whose cosines and sines it reuses. The bucket's pitch
+    theta2 + theta3 + theta4 may change, at ``pitch_rate`` (rad/s) and ``pitch_accel``
+    (rad/s^2); the move operation keeps it still (eq. 39)."""
     q, arm = pose.q, _arm(params, pose)
     det = arm.rho_2 * arm.h_3 - arm.rho_3 * arm.h_2
     if (bad := (np.abs(det) < 1e-9) | (np.abs(arm.rho) < 1e-9)).any():
@@ -288,10 +291,10 @@ def pose_rates(params: Parameters, pose: Pose, pd: np.ndarray,
                             "the swing axis)")
     qd = np.empty_like(q)
     qd[:, :3] = _solve(arm, pd)
-    qd[:, 3] = -qd[:, 1] - qd[:, 2]
+    qd[:, 3] = pitch_rate - qd[:, 1] - qd[:, 2]
     qdd = np.empty_like(q)
     qdd[:, :3] = _solve(arm, pdd - _drift(arm, qd))
-    qdd[:, 3] = -qdd[:, 1] - qdd[:, 2]
+    qdd[:, 3] = pitch_accel - qdd[:, 1] - qdd[:, 2]
     return qd, qdd
 
 
@@ -327,6 +330,25 @@ def link_poses(params: Parameters, q: np.ndarray) -> dict[str, tuple[np.ndarray,
         if length is not None:
             origin = origin + rotation[:, :, 0] * length
     return poses
+
+
+def tip_jacobian(params: Parameters, q: np.ndarray) -> np.ndarray:
+    """d p4 / d q (N, 3, 4) of the tooth tip (point 4) in frame I (m/rad), NumPy, analytic:
+    column k is z_k x (p4 - p_k), z_k joint k's axis and p_k its centre."""
+    poses = link_poses(params, q)
+    tip = poses["bucket"][1] + poses["bucket"][0][:, :, 0] * params.chain["l_34"]
+    swing_axis = np.broadcast_to([0.0, 1.0, 0.0], tip.shape)
+    pitch_axis = poses["base"][0][:, :, 2]
+    columns = [np.cross(swing_axis, tip)]
+    columns += [np.cross(pitch_axis, tip - poses[link][1]) for link in ("boom", "stick", "bucket")]
+    return np.stack(columns, axis=-1)
+
+
+def tip_force_torques(params: Parameters, q: np.ndarray, force: np.ndarray) -> np.ndarray:
+    """Generalized force J_tip^T F (N, 4) in N m of a force ``force`` (3,) or (N, 3), in N in
+    frame I, applied to the machine at the tooth tip (the soil's reaction when digging)."""
+    jac = tip_jacobian(params, np.atleast_2d(q))
+    return np.einsum("nik,ni->nk", jac, np.broadcast_to(force, (len(jac), 3)))
 
 
 def point_positions(model: ExcavatorModel, q: np.ndarray) -> np.ndarray:

@@ -19,7 +19,7 @@ import numpy as np
 from .dynamics import inverse_dynamics
 from .errors import ExcavatorError, SampleError
 from .hydraulics import cylinder_forces, cylinder_lengths, extension_rates, pose_lengths
-from .kinematics import MOVE_PERIOD, inverse_pose, move_path, pose_rates
+from .kinematics import MOVE_PERIOD, inverse_pose, move_path, pose_rates, tip_force_torques
 from .model import ExcavatorModel
 from .parameters import Parameters
 
@@ -89,21 +89,26 @@ def _move(params: Parameters, t: np.ndarray) -> tuple[np.ndarray, ...]:
     return at.q, qd, qdd, length, dl_dq, extension_rates(dl_dq, qd)
 
 
-def _finish(model: ExcavatorModel, method: str, t: np.ndarray, q: np.ndarray, qd: np.ndarray,
-            qdd: np.ndarray, length: np.ndarray, dl_dq: np.ndarray,
-            rate: np.ndarray) -> Operation:
+def _finish(model: ExcavatorModel, method: str, tip_force: np.ndarray | None, t: np.ndarray,
+            q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, length: np.ndarray,
+            dl_dq: np.ndarray, rate: np.ndarray) -> Operation:
     tau = inverse_dynamics(model, q, qd, qdd, method)
+    if tip_force is not None:  # the soil pushes on the tip: the actuators add -J^T F
+        tau = tau - tip_force_torques(model.params, q, tip_force)
     return Operation(np.asarray(t, dtype=float), q, qd, qdd, tau, length, dl_dq, rate,
                      cylinder_forces(tau, dl_dq))
 
 
 def analyse(model: ExcavatorModel, t: np.ndarray, q: np.ndarray, qd: np.ndarray,
-            qdd: np.ndarray, method: str = "rnea") -> Operation:
+            qdd: np.ndarray, method: str = "rnea",
+            tip_force: np.ndarray | None = None) -> Operation:
     """Torques with payload (by RNEA, or by one of the paper's formulations: ``method`` as in
-    ``inverse_dynamics``), then cylinder lengths, rates and forces (eq. 19)."""
+    ``inverse_dynamics``), then cylinder lengths, rates and forces (eq. 19). ``tip_force``
+    (3,) or (N, 3), in N in frame I, is an external force on the tooth tip, such as the
+    soil's when digging: it enters as the generalized force J_tip^T F."""
     q, qd, qdd = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q, qd, qdd))
     cylinders = _in_chunks(model.threads, partial(_cylinders, model.params), q, qd)
-    return _finish(model, method, t, q, qd, qdd, *cylinders)
+    return _finish(model, method, tip_force, t, q, qd, qdd, *cylinders)
 
 
 def sample_times(samples: int, duration: float) -> np.ndarray:
@@ -115,12 +120,14 @@ def sample_times(samples: int, duration: float) -> np.ndarray:
     return np.linspace(0.0, duration, int(samples))
 
 
-def move_operation(model: ExcavatorModel, samples: int = 301,
-                   duration: float = MOVE_PERIOD, method: str = "rnea") -> Operation:
+def move_operation(model: ExcavatorModel, samples: int = 301, duration: float = MOVE_PERIOD,
+                   method: str = "rnea", tip_force: np.ndarray | None = None) -> Operation:
     """The move operation: point 3 on the path of eq. 33, bucket level (eq. 39).
 
     Joint angles by inverse kinematics (eqs. 34-39, swing angle corrected), rates exactly
-    through point 3's Jacobian, then ``analyse`` with ``method``. One period is 3 s.
+    through point 3's Jacobian, then ``analyse`` with ``method`` and ``tip_force``. One period
+    is 3 s.
     """
     t = sample_times(samples, duration)
-    return _finish(model, method, t, *_in_chunks(model.threads, partial(_move, model.params), t))
+    return _finish(model, method, tip_force, t,
+                   *_in_chunks(model.threads, partial(_move, model.params), t))

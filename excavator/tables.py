@@ -21,8 +21,10 @@ from .circuit import Duty, Feasibility, Violation, duty, feasibility
 from .hydraulics import CYLINDERS
 from .operation import Operation
 from .parameters import Parameters
+from .simulation import Simulation
 
-__all__ = ["COLUMNS", "FORMATS", "Report", "format_report", "peak_forces"]
+__all__ = ["COLUMNS", "FORMATS", "SIMULATION_COLUMNS", "Report", "format_report",
+           "format_simulation", "peak_forces"]
 
 _QUANTITIES = ("q", "qd", "qdd", "tau", "length", "force")
 _CIRCUIT = ("pressure", "flow", "power")
@@ -31,6 +33,8 @@ COLUMNS = ("t", *(f"{name}{k}" for name in _QUANTITIES for k in range(1, 5)),
            *(f"{name}{k}" for name in _CIRCUIT for k in range(1, 5)),
            *(f"{name}_excess{k}" for name in _FLAGS for k in range(1, 5)))
 FORMATS = ("table", "csv", "json", "markdown")
+SIMULATION_COLUMNS = ("t", *(f"{name}{k}" for name in ("q", "qd", "force") for k in range(1, 5)),
+                      "error")
 _LITRES_PER_MINUTE = 60e3  # per m^3/s
 
 
@@ -172,3 +176,30 @@ def format_report(report: Report, fmt: str, title: str = "") -> str:
     if fmt == "json":
         return _json(report)
     return _human(report, title, markdown=fmt == "markdown")
+
+
+def _simulation_matrix(sim: Simulation) -> np.ndarray:
+    return np.column_stack([sim.t, sim.q, sim.qd, sim.force, sim.error])
+
+
+def format_simulation(sim: Simulation, fmt: str, title: str = "",
+                      summary: str = "") -> str:
+    """A simulation as text: CSV or JSON with SIMULATION_COLUMNS (s, rad, rad/s, N, m), or a
+    table of every 50 ms with degrees, kN and mm, then ``summary``."""
+    matrix = _simulation_matrix(sim)
+    if fmt == "csv":
+        lines = [",".join(SIMULATION_COLUMNS)]
+        lines += (",".join(f"{x:.12g}" for x in row) for row in matrix)
+        return "\n".join(lines) + "\n"
+    if fmt == "json":
+        rows = [dict(zip(SIMULATION_COLUMNS, map(float, row), strict=True)) for row in matrix]
+        return json.dumps(rows, indent=1) + "\n"
+    every = max(1, round(0.05 / (sim.t[1] - sim.t[0])))
+    header = ["t [s]", *(f"{c} θ [deg]" for c in CYLINDERS), *(f"{c} F [kN]" for c in CYLINDERS),
+              "error [mm]"]
+    rows = [[f"{sim.t[i]:.3f}", *(f"{np.degrees(x):.3f}" for x in sim.q[i]),
+             *(f"{f / 1e3:.3f}" for f in sim.force[i]), f"{1e3 * sim.error[i]:.4f}"]
+            for i in range(0, len(sim.t), every)]
+    render = _markdown if fmt == "markdown" else _aligned
+    heading = f"## {title}" if fmt == "markdown" else title
+    return f"{heading}\n\n{render(header, rows)}\n\n{summary}\n"

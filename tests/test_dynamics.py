@@ -88,3 +88,9 @@ def test_payload_adds_eq32_torques(loaded, unloaded, random_poses, rng):
 def test_gravity_points_down_the_papers_y_axis(loaded):
     np.testing.assert_allclose(WORLD_FROM_PAPER.T @ loaded.model.gravity.linear,
                                [0, -9.81, 0], atol=1e-15)
+
+
+def test_one_state_is_a_batch_of_one(loaded, move):
+    tau = excavator.inverse_dynamics(loaded, move.q[0], move.qd[0], move.qdd[0])
+    assert tau.shape == (1, 4)
+    np.testing.assert_allclose(tau[0], move.tau[0], rtol=1e-12)
