@@ -13,16 +13,13 @@ cylinder-length Jacobians, the bucket's six-bar linkage included.
 >>> excavator.viewer.animate(model, op, html="move.html")  # doctest: +SKIP
 """
 
+from .capacity import Envelope, LiftChart, envelope, lift_chart
+from .circuit import Duty, Feasibility, areas, duty, feasibility
 from .description import urdf_text
-from .dynamics import coriolis_matrix, gravity_torques, inverse_dynamics, mass_matrix
+from .digging import DiggingForces, digging_forces
+from .dynamics import METHODS, coriolis_matrix, gravity_torques, inverse_dynamics, mass_matrix
 from .errors import ExcavatorError, ParameterError, ReachError, SingularPoseError
-from .hydraulics import (
-    CYLINDERS,
-    cylinder_forces,
-    cylinder_lengths,
-    extension_rates,
-    pin_points,
-)
+from .hydraulics import CYLINDERS, cylinder_forces, cylinder_lengths, extension_rates, pin_points
 from .kinematics import (
     MOVE_PERIOD,
     PathSamples,
@@ -32,20 +29,29 @@ from .kinematics import (
     move_path,
     point3_jacobian,
     point_positions,
+    reachable,
+    tip_force_torques,
+    tip_jacobian,
 )
 from .model import ExcavatorModel, load_model, payload_mass
 from .operation import Operation, analyse, move_operation
 from .parameters import Parameters, default_parameter_file, load_parameters
 from .payload import BucketLoad, bucket_load
+from .simulation import ComputedTorque, Simulation, move_reference, simulate
+from .trajectory import TrajectoryFile, load_trajectory, trajectory_operation
 
 __all__ = [
-    "CYLINDERS", "MOVE_PERIOD", "BucketLoad", "ExcavatorError", "ExcavatorModel", "Operation",
-    "ParameterError", "Parameters", "PathSamples", "ReachError", "SingularPoseError",
-    "analyse", "bucket_load", "coriolis_matrix", "cylinder_forces", "cylinder_lengths",
-    "default_parameter_file", "extension_rates", "gravity_torques", "inverse_dynamics",
-    "inverse_kinematics", "joint_rates", "link_poses", "load_model", "load_parameters",
-    "mass_matrix", "move_operation", "move_path", "payload_mass", "pin_points",
-    "point3_jacobian", "point_positions", "urdf_text",
+    "CYLINDERS", "METHODS", "MOVE_PERIOD", "BucketLoad", "ComputedTorque", "DiggingForces",
+    "Duty", "Envelope", "ExcavatorError", "ExcavatorModel", "Feasibility", "LiftChart",
+    "Operation", "ParameterError", "Parameters", "PathSamples", "ReachError", "Simulation",
+    "SingularPoseError", "TrajectoryFile", "analyse", "areas", "bucket_load", "coriolis_matrix",
+    "cylinder_forces", "cylinder_lengths", "default_parameter_file", "digging_forces", "duty",
+    "envelope", "extension_rates", "feasibility", "gravity_torques", "inverse_dynamics",
+    "inverse_kinematics", "joint_rates", "lift_chart", "link_poses", "load_model",
+    "load_parameters", "load_trajectory", "mass_matrix", "move_operation", "move_path",
+    "move_reference", "payload_mass", "pin_points", "point3_jacobian", "point_positions",
+    "reachable", "simulate", "tip_force_torques", "tip_jacobian", "trajectory_operation",
+    "urdf_text",
 ]
 
 __version__ = "0.1.0"

@@ -43,9 +43,9 @@ def _six_bar(c: dict[str, float], gamma: tuple[np.ndarray, np.ndarray]) -> dict[
     """The bucket linkage of eqs. 26-29 with derivatives in theta4 by the chain rule.
 
     ``gamma`` is (cos, sin) of gamma_C (eq. 26: gamma_C = pi - theta4 - (delta_C1 + delta_C2),
-    so d gamma_C / d theta4 = -1). Returns l_B1B2, alpha_C, the cylinder length ``length``
-    and ``dl_dq`` (m/rad). ``closes`` is False where the links B1-H4 and B2-H4 cannot meet
-    (acos of eq. 28 out of [-1, 1]).
+    so d gamma_C / d theta4 = -1). Returns the cylinder length ``length`` (m) and ``dl_dq``
+    (m/rad); ``closes`` is False where the links B1-H4 and B2-H4 cannot meet (acos of eq. 28
+    out of [-1, 1]).
     """
     l3b1, l3b2, e, f, l_c4b1 = (c["l_3B1"], c["l_3B2"], c["l_B1H4"], c["l_B2H4"], c["l_C4B1"])
     cos_gamma, sin_gamma = gamma
@@ -60,8 +60,7 @@ def _six_bar(c: dict[str, float], gamma: tuple[np.ndarray, np.ndarray]) -> dict[
     alpha = np.arccos(u_in) - np.arcsin(w) - c["delta_C3"]  # eq. 28
     dalpha = -du / np.sqrt(1 - u_in**2) - dw / np.sqrt(1 - w**2)
     length, dl_dalpha = _triangle(l_c4b1, e, np.cos(alpha), np.sin(alpha))  # eq. 29
-    return {"l_B1B2": m, "alpha": alpha, "length": length, "dl_dq": dl_dalpha * dalpha,
-            "closes": closes}
+    return {"length": length, "dl_dq": dl_dalpha * dalpha, "closes": closes}
 
 
 def _lengths(params: Parameters, pose: Pose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
