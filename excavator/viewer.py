@@ -100,8 +100,9 @@ def _body_solids(model: ExcavatorModel, q: np.ndarray) -> list[Solid]:
     return solids
 
 
-def _along(start: np.ndarray, end: np.ndarray, offset: np.ndarray) -> np.ndarray:
-    """Transforms (N, 4, 4) whose y axis runs from start to end, origin at start + offset u."""
+def _along(start: np.ndarray, end: np.ndarray, offset: float | np.ndarray) -> np.ndarray:
+    """Transforms (N, 4, 4) whose y axis runs from start to end, origin at start + offset u
+    (``offset`` in m, one for all or (N,))."""
     u = end - start
     u = u / np.linalg.norm(u, axis=-1, keepdims=True)
     helper = np.where(np.abs(u[:, 2:3]) < 0.9, [[0.0, 0.0, 1.0]], [[1.0, 0.0, 0.0]])
@@ -109,7 +110,7 @@ def _along(start: np.ndarray, end: np.ndarray, offset: np.ndarray) -> np.ndarray
     x /= np.linalg.norm(x, axis=-1, keepdims=True)
     out = np.zeros((len(u), 4, 4))
     out[:, :3, 0], out[:, :3, 1], out[:, :3, 2] = x, u, np.cross(x, u)
-    out[:, :3, 3] = start + offset[:, None] * u if np.ndim(offset) else start + offset * u
+    out[:, :3, 3] = start + np.asarray(offset)[..., None] * u
     out[:, 3, 3] = 1.0
     return out
 
