@@ -170,10 +170,14 @@ def _envelope(parser: argparse.ArgumentParser) -> None:
     _output(parser)
 
 
-def _plot(parser: argparse.ArgumentParser) -> None:
+def _params_and_payload(parser: argparse.ArgumentParser) -> None:
     _params(parser)
     parser.add_argument("--payload", choices=PAYLOADS, default="sae",
                         help="bucket load (default: sae)")
+
+
+def _plot(parser: argparse.ArgumentParser) -> None:
+    _params_and_payload(parser)
     parser.add_argument("--output", metavar="DIR", type=Path, required=True,
                         help="folder for the PNGs")
 
@@ -199,9 +203,7 @@ def _simulate(parser: argparse.ArgumentParser) -> None:
 
 
 def _play(parser: argparse.ArgumentParser) -> None:
-    _params(parser)
-    parser.add_argument("--payload", choices=PAYLOADS, default="sae",
-                        help="bucket load (default: sae)")
+    _params_and_payload(parser)
     parser.add_argument("--samples", metavar="N", type=_samples, default=301,
                         help="frames over one period (default: 301)")
     parser.add_argument("--speed", metavar="X", type=_positive, default=1.0,
