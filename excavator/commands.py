@@ -16,11 +16,15 @@ from typing import NamedTuple
 __all__ = ["COMMANDS", "Output"]
 
 
+def _load(args: argparse.Namespace) -> str | float:
+    """The payload the machine options ask for: a rated heap, or --payload-mass."""
+    return args.payload if args.payload_mass is None else args.payload_mass
+
+
 def _model(args: argparse.Namespace):
     from .model import load_model
 
-    load = args.payload if args.payload_mass is None else args.payload_mass
-    return load_model(args.params, load, args.soil_density)
+    return load_model(args.params, _load(args), args.soil_density)
 
 
 class Output(NamedTuple):
@@ -110,7 +114,6 @@ def lift_chart(args: argparse.Namespace) -> str:
 
 def envelope(args: argparse.Namespace) -> str:
     import json
-    import math as m
 
     from .capacity import envelope
     from .hydraulics import CYLINDERS
@@ -127,7 +130,7 @@ def envelope(args: argparse.Namespace) -> str:
             force = float(result.force[index, k])
             if (force > 0) == (kind == "push") and force != 0:
                 rows.append({"cylinder": name, "kind": kind, "force": force,
-                             "q": [m.degrees(x) for x in result.q[index]]})
+                             "q": [math.degrees(x) for x in result.q[index]]})
     if args.format == "json":
         return json.dumps({"poses": len(result.q), "worst": rows}, indent=1) + "\n"
     lines = [f"Static cylinder forces (gravity and payload {model.payload_mass:.2f} kg) over "
@@ -149,8 +152,7 @@ def simulate(args: argparse.Namespace) -> str:
     from .tables import format_simulation
 
     plant = _model(args)
-    controller_payload = args.controller_payload or (
-        args.payload if args.payload_mass is None else args.payload_mass)
+    controller_payload = args.controller_payload or _load(args)
     controller = ComputedTorque(load_model(plant.params, controller_payload, args.soil_density),
                                 *args.gains)
     steps = round(args.duration / args.dt)

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -51,7 +52,7 @@ class Report:
         load = duty(params, op)
         return cls(op, load, feasibility(params, op, load))
 
-    @property
+    @cached_property
     def violations(self) -> list[Violation]:
         return self.feasibility.violations(self.op.t)
 
