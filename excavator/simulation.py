@@ -140,8 +140,9 @@ class Simulation:
 
 
 def _torques(model: ExcavatorModel, q: np.ndarray, force: np.ndarray) -> np.ndarray:
+    """Joint torques tau = F dl/dq (N m), (N, 4), of cylinder forces (N) at poses q."""
     _, dl_dq = cylinder_lengths(model.params, q)
-    return force * dl_dq[0]
+    return force * dl_dq
 
 
 def simulate(plant: ExcavatorModel, controller: ComputedTorque, reference: Reference,
@@ -155,7 +156,7 @@ def simulate(plant: ExcavatorModel, controller: ComputedTorque, reference: Refer
         force = controller.forces(x[:n], x[n:], reference.at(i * dt))
 
         def f(_t: float, s: State, force: np.ndarray = force) -> State:
-            tau = _torques(plant, s[:n], force)
+            tau = _torques(plant, s[:n], force)[0]
             return np.concatenate([s[n:], forward_dynamics(plant, s[:n], s[n:], tau)])
 
         x = step(f, i * dt, x, dt)
@@ -164,7 +165,7 @@ def simulate(plant: ExcavatorModel, controller: ComputedTorque, reference: Refer
     forces.append(forces[-1])
     states, forces = np.array(states), np.array(forces)
     q, qd = states[:, :n], states[:, n:]
-    tau = forces * cylinder_lengths(plant.params, q)[1]
+    tau = _torques(plant, q, forces)
     ref = reference.q[::2][:steps + 1]
     point3 = link_poses(plant.params, q)["bucket"][1]
     error = np.linalg.norm(point3 - link_poses(plant.params, ref)["bucket"][1], axis=1)
