@@ -14,7 +14,7 @@ model = excavator.load_model()
 op = excavator.move_operation(model)
 with tempfile.TemporaryDirectory() as folder:
     page = Path(folder) / "move.html"
-    excavator.viewer.animate(model, op, html=page,
-                             title=f"loaded move operation, payload {model.payload_mass:.2f} kg")
+    excavator.viewer.write_page(
+        model, op, page, title=f"loaded move operation, payload {model.payload_mass:.2f} kg")
     excavator.viewer.screenshot(page, png, at_ms=1400, size=(1200, 675))
 print(f"wrote {png}")

@@ -10,7 +10,7 @@ cylinder-length Jacobians, the bucket's six-bar linkage included.
 >>> op = excavator.move_operation(model)         # eq. 33, 301 samples over 3 s
 >>> op.force.shape
 (301, 4)
->>> excavator.viewer.animate(model, op, html="move.html")  # doctest: +SKIP
+>>> excavator.viewer.write_page(model, op, "move.html")  # doctest: +SKIP
 """
 
 from .capacity import Envelope, LiftChart, envelope, lift_chart

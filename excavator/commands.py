@@ -1,8 +1,11 @@
-"""The commands of the command line, one function each: ``args`` in, text out.
+"""The commands of the command line, one function each: ``args`` and the run's outputs in,
+the ``--strict`` failures out.
 
 Each imports what it needs when it runs, so that ``excavator forces`` loads neither the
-viewer, nor matplotlib, nor the formulations. A command returns its data as text, or an
-``Output`` whose ``failures`` make the run fail after the data is written (``--strict``).
+viewer, nor matplotlib, nor the formulations. A command writes its data to
+``outputs.open(args.output)`` (stdout by default) and its side files through the same
+``outputs``, which commits them all when the command returns, or none if it raises. It
+returns the lines that make the run fail after the data is written (``--strict``).
 """
 
 from __future__ import annotations
@@ -10,10 +13,14 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from collections.abc import Sequence
-from typing import NamedTuple
+from collections.abc import Callable, Sequence
 
-__all__ = ["COMMANDS", "Output"]
+from .errors import ExcavatorError
+from .output import Outputs
+
+__all__ = ["COMMANDS"]
+
+Failures = Sequence[str]
 
 
 def _load(args: argparse.Namespace) -> str | float:
@@ -27,40 +34,39 @@ def _model(args: argparse.Namespace):
     return load_model(args.params, _load(args), args.soil_density)
 
 
-class Output(NamedTuple):
-    """A command's data, and the lines that make it fail after the data is written."""
+def _text(outputs: Outputs, args: argparse.Namespace, text: str) -> Failures:
+    """Write a command's whole ``text`` to its output: nothing fails afterwards."""
+    outputs.open(args.output).write(text)
+    return ()
 
-    text: str
-    failures: Sequence[str] = ()
 
-
-def forces(args: argparse.Namespace) -> Output:
+def forces(args: argparse.Namespace, outputs: Outputs) -> Failures:
     import numpy as np
 
-    from .operation import move_operation
-    from .tables import Report, format_report
+    from .operation import move_operation_chunks
+    from .tables import write_report
 
     model = _model(args)
     method = "" if args.method == "rnea" else f", method {args.method}"
     tip = None if args.tip_force is None else np.array(args.tip_force)
     if args.trajectory is None:
-        op = move_operation(model, args.samples, args.duration, args.method, tip)
+        pieces = move_operation_chunks(model, args.samples, args.duration, args.method, tip)
         what = (f"Loaded move operation (eq. 33): {args.samples} samples over "
                 f"{args.duration:g} s")
     else:
-        from .trajectory import load_trajectory, trajectory_operation
+        from .trajectory import load_trajectory, trajectory_pieces
 
-        op = trajectory_operation(model, load_trajectory(args.trajectory), args.method, tip)
-        what = f"Trajectory {args.trajectory.name}: {len(op.t)} samples"
-    report = Report.of(model.params, op)
+        trajectory = load_trajectory(args.trajectory, model.params)
+        pieces = trajectory_pieces(model, trajectory, args.method, tip)
+        what = f"Trajectory {args.trajectory.name}: {len(trajectory.t)} samples"
     extra = "" if tip is None else f", tip force {args.tip_force} N"
     title = (f"{what}, payload {model.payload_mass:.2f} kg, {model.params.path.name}"
              f"{method}{extra}")
-    failures = [f"infeasible: {v.describe()}" for v in report.violations] if args.strict else []
-    return Output(format_report(report, args.format, title), failures)
+    totals = write_report(outputs.open(args.output), model.params, pieces, args.format, title)
+    return [f"infeasible: {v.describe()}" for v in totals.violations] if args.strict else []
 
 
-def digging_forces(args: argparse.Namespace) -> str:
+def digging_forces(args: argparse.Namespace, outputs: Outputs) -> Failures:
     import json
 
     from .digging import digging_forces
@@ -69,7 +75,7 @@ def digging_forces(args: argparse.Namespace) -> str:
     params = load_parameters(args.params)
     forces = digging_forces(params, args.samples)
     if args.format == "json":
-        return json.dumps(forces.as_dict(), indent=1) + "\n"
+        return _text(outputs, args, json.dumps(forces.as_dict(), indent=1) + "\n")
     summary = forces.as_dict()
     lines = [f"Digging forces at relief pressure {params.relief_pressure / 1e6:g} MPa "
              "(ISO 6015 style, force at the tooth tip)",
@@ -84,10 +90,10 @@ def digging_forces(args: argparse.Namespace) -> str:
                      f"{forces.breakout[i] / 1e3:13.2f}    "
                      f"{math.degrees(forces.stick_angle[i]):14.1f}  "
                      f"{forces.tearout[i] / 1e3:13.2f}")
-    return "\n".join(lines) + "\n"
+    return _text(outputs, args, "\n".join(lines) + "\n")
 
 
-def lift_chart(args: argparse.Namespace) -> str:
+def lift_chart(args: argparse.Namespace, outputs: Outputs) -> Failures:
     import json
 
     import numpy as np
@@ -98,110 +104,147 @@ def lift_chart(args: argparse.Namespace) -> str:
     chart = lift_chart(load_model(args.params, "none"), np.arange(1.0, 3.01, 0.25),
                        np.arange(2.0, -1.51, -0.25))
     if args.format == "json":
-        return json.dumps({"reach": chart.reach.tolist(), "height": chart.height.tolist(),
-                           "capacity": [[None if np.isnan(x) else float(x) for x in row]
-                                        for row in chart.capacity],
-                           "limit": chart.limit.tolist()}, indent=1) + "\n"
+        return _text(outputs, args, json.dumps(
+            {"reach": chart.reach.tolist(), "height": chart.height.tolist(),
+             "capacity": [[None if np.isnan(x) else float(x) for x in row]
+                          for row in chart.capacity],
+             "limit": chart.limit.tolist()}, indent=1) + "\n")
     header = "height \\ reach [m] " + "".join(f"{r:7.2f}" for r in chart.reach)
     rows = [f"{h:18.2f} " + "".join("      -" if np.isnan(x) else f"{x:7.0f}" for x in row)
             for h, row in zip(chart.height, chart.capacity, strict=True)]
-    return ("Hydraulic lift capacity (kg) at the bucket pin, over the front, boom and stick "
-            "cylinders at relief pressure.\nHeight and reach of the pin from the swing pin; "
-            "- where the pin cannot go. Tipping is NOT included: the paper gives no\n"
-            "undercarriage mass. ISO 10567 rates 87 % of the hydraulic capacity (and 75 % of "
-            "the tipping load).\n\n" + "\n".join([header, *rows]) + "\n")
+    return _text(outputs, args, (
+        "Hydraulic lift capacity (kg) at the bucket pin, over the front, boom and stick "
+        "cylinders at relief pressure.\nHeight and reach of the pin from the swing pin; "
+        "- where the pin cannot go. Tipping is NOT included: the paper gives no\n"
+        "undercarriage mass. ISO 10567 rates 87 % of the hydraulic capacity (and 75 % of "
+        "the tipping load).\n\n" + "\n".join([header, *rows]) + "\n"))
 
 
-def envelope(args: argparse.Namespace) -> str:
+def envelope(args: argparse.Namespace, outputs: Outputs) -> Failures:
     import json
 
-    from .capacity import envelope
+    from .capacity import envelope_extremes
     from .hydraulics import CYLINDERS
 
     model = _model(args)
-    result = envelope(model, args.grid)
-    if args.plot is not None:
+    out = outputs.open(args.output)
+    plot = None if args.plot is None else outputs.open(args.plot, binary=True)
+    result = envelope_extremes(model, args.grid)
+    if plot is not None:
         from .plots import plot_envelope
 
-        plot_envelope(result, args.grid, args.plot)
+        plot_envelope(result, plot)
     rows = []
     for k, name in enumerate(CYLINDERS[1:], start=1):
-        for kind, index in (("push", result.worst_push[k]), ("pull", result.worst_pull[k])):
-            force = float(result.force[index, k])
+        for kind, force, q in (("push", result.push[k], result.push_q[k]),
+                               ("pull", result.pull[k], result.pull_q[k])):
             if (force > 0) == (kind == "push") and force != 0:
-                rows.append({"cylinder": name, "kind": kind, "force": force,
-                             "q": [math.degrees(x) for x in result.q[index]]})
+                rows.append({"cylinder": name, "kind": kind, "force": float(force),
+                             "q": [math.degrees(x) for x in q]})
     if args.format == "json":
-        return json.dumps({"poses": len(result.q), "worst": rows}, indent=1) + "\n"
+        out.write(json.dumps({"poses": result.poses, "worst": rows}, indent=1) + "\n")
+        return ()
     lines = [f"Static cylinder forces (gravity and payload {model.payload_mass:.2f} kg) over "
-             f"{len(result.q)} poses within the joint limits, swing at 0 (gravity is along the "
+             f"{result.poses} poses within the joint limits, swing at 0 (gravity is along the "
              "swing axis: the swing cylinder carries no static force)", "",
              "cylinder  worst      F [kN]   θ2 [deg]  θ3 [deg]  θ4 [deg]"]
     lines += [f"{r['cylinder']:8}  {r['kind']:5}  {r['force'] / 1e3:9.3f}  "
               f"{r['q'][1]:9.2f} {r['q'][2]:9.2f} {r['q'][3]:9.2f}" for r in rows]
-    return "\n".join(lines) + "\n"
+    out.write("\n".join(lines) + "\n")
+    return ()
 
 
-def simulate(args: argparse.Namespace) -> str:
+def _summary(started: float) -> Callable[..., str]:
     import time
+
+    def summary(totals) -> str:  # type: ignore[no-untyped-def]
+        wall = max(time.perf_counter() - started, 1e-9)
+        late = ("" if totals.late is None
+                else f"{1e3 * totals.late:.4f} mm at most after 1 s, ")
+        return (f"point-3 error: {1e3 * totals.start:.2f} mm at start, {late}"
+                f"{1e3 * totals.end:.4f} mm at the end. Simulated {totals.t:g} s in "
+                f"{wall:.2f} s ({totals.t / wall:.2f} simulated seconds per wall second).")
+
+    return summary
+
+
+def simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    import time
+    from functools import partial
 
     import numpy as np
 
+    from .budget import require
     from .model import load_model
-    from .simulation import ComputedTorque, move_reference, simulate
-    from .tables import format_simulation
+    from .simulation import BYTES_PER_STEP, ComputedTorque, simulate_pieces
+    from .tables import write_simulation
 
+    steps = round(args.duration / args.dt)
+    if steps < 1:
+        raise ExcavatorError(f"--dt {args.dt:g} s is longer than --duration "
+                             f"{args.duration:g} s")
+    if args.html is not None:
+        require(steps * BYTES_PER_STEP, f"a playback page of {steps} steps")
     plant = _model(args)
     controller_payload = args.controller_payload or _load(args)
     controller = ComputedTorque(load_model(plant.params, controller_payload, args.soil_density),
                                 *args.gains)
-    steps = round(args.duration / args.dt)
-    if steps < 1:
-        raise ValueError(f"--dt {args.dt:g} s is longer than --duration {args.duration:g} s")
-    reference = move_reference(plant.params, args.dt, steps)
-    offset = np.radians(args.perturb)
-    started = time.perf_counter()
-    sim = simulate(plant, controller, reference, reference.q[0] + offset, reference.qd[0],
-                   steps, args.integrator)
-    wall = time.perf_counter() - started
-    if args.html is not None:
-        from .viewer import animate
-
-        animate(plant, sim.operation(), html=args.html, title="excavator: simulated move")
-    late = sim.t >= 1.0
-    summary = (f"point-3 error: {1e3 * sim.error[0]:.2f} mm at start, "
-               + (f"{1e3 * sim.error[late].max():.4f} mm at most after 1 s, " if late.any()
-                  else "")
-               + f"{1e3 * sim.error[-1]:.4f} mm at the end. "
-               f"Simulated {sim.t[-1]:g} s in {wall:.2f} s ({sim.t[-1] / wall:.2f} simulated "
-               "seconds per wall second).")
+    out = outputs.open(args.output)
+    html = None if args.html is None else outputs.open(args.html)
+    reference = partial(_reference, plant.params, args.dt, steps)
+    start = reference(0, 1)
+    pieces = simulate_pieces(plant, controller, reference,
+                             start.q[0] + np.radians(args.perturb), start.qd[0], steps,
+                             args.integrator)
+    kept: list = []
+    if html is not None:
+        pieces = _kept(pieces, kept)
     title = (f"Simulated move operation: plant payload {plant.payload_mass:.2f} kg, controller "
              f"payload {controller.model.payload_mass:.2f} kg, gains {args.gains[0]:g},"
              f"{args.gains[1]:g}, start {args.perturb:g} deg off, dt {args.dt:g} s, "
              f"{args.integrator}")
-    return format_simulation(sim, args.format, title, summary)
+    write_simulation(out, pieces, args.format, args.dt, title, _summary(time.perf_counter()))
+    if html is not None:
+        from .simulation import joined
+        from .viewer import write_page
+
+        write_page(plant, joined(kept).operation(), html, title="excavator: simulated move")
+    return ()
 
 
-def plot(args: argparse.Namespace) -> str:
+def _reference(params, dt: float, steps: int, start: int, stop: int):  # type: ignore[no-untyped-def]
+    from .simulation import move_reference
+
+    return move_reference(params, dt, stop - 1, start)
+
+
+def _kept(pieces, kept: list):  # type: ignore[no-untyped-def]
+    for piece in pieces:
+        kept.append(piece)
+        yield piece
+
+
+def plot(args: argparse.Namespace, outputs: Outputs) -> Failures:
     from .digging import digging_forces
     from .model import load_model
     from .operation import move_operation
-    from .plots import plot_all
+    from .plots import PLOT_NAMES, plot_all
 
     loaded = load_model(args.params, args.payload)
     empty = load_model(loaded.params, "none")
-    paths = plot_all(loaded.params, move_operation(loaded), move_operation(empty),
-                     digging_forces(loaded.params), args.folder)
-    for path in paths:
-        print(f"excavator plot: wrote {path}", file=sys.stderr)
-    return ""
+    args.folder.mkdir(parents=True, exist_ok=True)
+    streams = {name: outputs.open(args.folder / name, binary=True) for name in PLOT_NAMES}
+    plot_all(loaded.params, move_operation(loaded), move_operation(empty),
+             digging_forces(loaded.params), streams.__getitem__)
+    outputs.announce(*(args.folder / name for name in PLOT_NAMES))
+    return ()
 
 
-def urdf(args: argparse.Namespace) -> str:
-    return _model(args).urdf
+def urdf(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    return _text(outputs, args, _model(args).urdf)
 
 
-def payload(args: argparse.Namespace) -> str:
+def payload(args: argparse.Namespace, outputs: Outputs) -> Failures:
     import json
 
     from .parameters import load_parameters
@@ -209,46 +252,51 @@ def payload(args: argparse.Namespace) -> str:
 
     load = bucket_load(load_parameters(args.params), args.standard, args.soil_density)
     if args.format == "json":
-        return json.dumps(load.as_dict(), indent=1) + "\n"
+        return _text(outputs, args, json.dumps(load.as_dict(), indent=1) + "\n")
     name = {"sae": "SAE J296 (1:1 repose)", "cece": "CECE (1:2 repose)"}[load.standard]
-    return (f"Bucket load by {name}, soil {load.soil_density:g} kg/m^3\n"
+    return _text(outputs, args, f"Bucket load by {name}, soil {load.soil_density:g} kg/m^3\n"
             f"  struck volume V_s (eq. 30)  {load.struck_volume:.4f} m^3\n"
             f"  excess volume V_e (eq. 31)  {load.excess_volume:.4f} m^3\n"
             f"  heaped volume V_h           {load.heaped_volume:.4f} m^3\n"
-            f"  mass m_C                    {load.mass:.2f} kg\n")
+                                f"  mass m_C                    {load.mass:.2f} kg\n")
 
 
-def play(args: argparse.Namespace) -> str:
+def play(args: argparse.Namespace, outputs: Outputs) -> Failures:
     import time
 
+    from .budget import require
     from .model import load_model
     from .operation import move_operation
-    from .viewer import animate
+    from .viewer import BYTES_PER_FRAME, serve, write_page
 
+    require(args.samples * BYTES_PER_FRAME, f"a playback of {args.samples} frames")
     model = load_model(args.params, args.payload)
     op = move_operation(model, args.samples)
     title = f"excavator: loaded move operation, payload {model.payload_mass:.2f} kg"
     if args.html is not None:
-        animate(model, op, html=args.html, speed=args.speed, title=title)
-        print(f"excavator play: wrote {args.html}", file=sys.stderr)
-        return ""
-    vis = animate(model, op, speed=args.speed, title=title)
-    print(f"excavator play: viewer at {vis.url()} (Ctrl-C to stop)", file=sys.stderr, flush=True)
-    if args.open:
-        vis.open()
-    try:
+        write_page(model, op, outputs.open(args.html), speed=args.speed, title=title)
+        outputs.announce(args.html)
+        return ()
+    with serve(model, op, speed=args.speed) as vis:
+        print(f"excavator play: viewer at {vis.url()} (Ctrl-C to stop)", file=sys.stderr,
+              flush=True)
+        if args.open:
+            vis.open()
         while True:
             time.sleep(3600)
-    except KeyboardInterrupt:
-        return ""
 
 
-def bench(args: argparse.Namespace) -> str:
+def bench(args: argparse.Namespace, outputs: Outputs) -> Failures:
     from .bench import baselines_note, benchmark, format_rows
+    from .budget import require
     from .model import load_model
+    from .operation import BYTES_PER_SAMPLE
 
+    require(max(args.samples, args.pipeline_samples) * BYTES_PER_SAMPLE,
+            f"a benchmark of {max(args.samples, args.pipeline_samples)} samples")
     rows = benchmark(load_model(), args.samples, args.pipeline_samples, args.repeats)
-    return format_rows(rows, markdown=args.format == "markdown") + "\n" + baselines_note(rows)
+    return _text(outputs, args, format_rows(rows, markdown=args.format == "markdown") + "\n"
+                 + baselines_note(rows))
 
 
 COMMANDS = {"forces": forces, "urdf": urdf, "payload": payload, "play": play, "bench": bench,

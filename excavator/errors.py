@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
-__all__ = ["ExcavatorError", "ParameterError", "ReachError", "SampleError", "SingularPoseError"]
+__all__ = [
+    "ExcavatorError", "OutputError", "ParameterError", "ReachError", "SampleError",
+    "SingularPoseError",
+]
 
 
 class ExcavatorError(ValueError):
@@ -11,6 +14,10 @@ class ExcavatorError(ValueError):
 
 class ParameterError(ExcavatorError):
     """A parameter file is malformed: the message names the file, the field and the problem."""
+
+
+class OutputError(ExcavatorError, OSError):
+    """A file or folder the user named cannot be written: the message names it."""
 
 
 class SampleError(ExcavatorError):

@@ -20,9 +20,25 @@ if TYPE_CHECKING:
     from .model import ExcavatorModel
 
 __all__ = [
-    "MOVE_PERIOD", "POINT_FRAMES", "WORLD_FROM_PAPER", "PathSamples", "Pose", "inverse_kinematics",
-    "inverse_pose", "joint_rates", "link_poses", "move_path", "point3_drift", "point3_jacobian",
-    "point_positions", "pose", "pose_rates", "reachable", "tip_force_torques", "tip_jacobian",
+    "MOVE_PERIOD",
+    "POINT_FRAMES",
+    "WORLD_FROM_PAPER",
+    "PathSamples",
+    "Pose",
+    "check_limits",
+    "inverse_kinematics",
+    "inverse_pose",
+    "joint_rates",
+    "link_poses",
+    "move_path",
+    "point3_drift",
+    "point3_jacobian",
+    "point_positions",
+    "pose",
+    "pose_rates",
+    "reachable",
+    "tip_force_torques",
+    "tip_jacobian",
 ]
 
 WORLD_FROM_PAPER = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
@@ -148,7 +164,7 @@ def _inverse_pose(params: Parameters, p: np.ndarray, bucket_pitch: float,
     q[:, 2] = np.arccos(cos_elbow) - np.pi  # eq. 38
     q[:, 3] = bucket_pitch - q[:, 2] - q[:, 1]  # eq. 39
     q[out_of_reach] = np.nan
-    q[_check_limits(params, q, strict)] = np.nan
+    q[check_limits(params, q, strict)] = np.nan
     c2 = cos_shoulder * cos_rise - sin_shoulder * sin_rise
     s2 = sin_shoulder * cos_rise + cos_shoulder * sin_rise
     c3, s3 = -cos_elbow, -np.sqrt(1 - cos_elbow**2)  # theta3 in (-pi, 0)
@@ -177,7 +193,7 @@ def _check_reach(p: np.ndarray, ahead: np.ndarray, r: np.ndarray, l12: float, l2
     return np.logical_or.reduce([bad for bad, _ in reasons])
 
 
-def _check_limits(params: Parameters, q: np.ndarray, strict: bool) -> np.ndarray:
+def check_limits(params: Parameters, q: np.ndarray, strict: bool) -> np.ndarray:
     """Where a joint is outside its limits (N,); with ``strict``, a ReachError for the first."""
     lower, upper = params.lower_limits, params.upper_limits
     bad = (q < lower) | (q > upper)

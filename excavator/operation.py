@@ -4,18 +4,23 @@
 ``analyse`` does the same for any trajectory (t, q, qd, qdd). The NumPy stages run over
 slices of CHUNK samples, which stay in cache, on the model's threads (NumPy releases the
 GIL); the RNEA runs over the whole batch in Pinocchio's own threads.
+
+``move_operation_chunks`` yields the move operation in pieces of STREAM_CHUNK samples, so
+that a command can compute and write any number of samples in bounded memory; the whole
+operation at once is checked against the memory budget first.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from functools import partial
 
 import numpy as np
 
+from .budget import require
 from .dynamics import inverse_dynamics
 from .errors import ExcavatorError, SampleError
 from .hydraulics import cylinder_forces, cylinder_lengths, extension_rates, pose_lengths
@@ -23,10 +28,18 @@ from .kinematics import MOVE_PERIOD, inverse_pose, move_path, pose_rates, tip_fo
 from .model import ExcavatorModel
 from .parameters import Parameters
 
-__all__ = ["CHUNK", "Operation", "analyse", "move_operation", "sample_times"]
+__all__ = [
+    "BYTES_PER_SAMPLE", "CHUNK", "STREAM_CHUNK", "Operation", "analyse", "move_operation",
+    "move_operation_chunks", "sample_times",
+]
 
 CHUNK = 16384
 """Samples per slice of the NumPy stages: about 128 kB an array, small enough for the cache."""
+STREAM_CHUNK = 65536
+"""Samples per piece of a streamed operation: four slices of CHUNK."""
+BYTES_PER_SAMPLE = 4096
+"""Memory (bytes) that one sample of a whole operation takes at its peak, with its report:
+measured about 2.6 kB, rounded up."""
 
 
 @dataclass(frozen=True)
@@ -111,13 +124,30 @@ def analyse(model: ExcavatorModel, t: np.ndarray, q: np.ndarray, qd: np.ndarray,
     return _finish(model, method, tip_force, t, q, qd, qdd, *cylinders)
 
 
-def sample_times(samples: int, duration: float) -> np.ndarray:
-    """``samples`` times evenly spaced from 0 to ``duration`` s, both ends included."""
+MAX_DURATION = 1e6
+"""Longest duration (s) of an operation or a simulation: about 11.6 days."""
+
+
+def sample_times(samples: int, duration: float, start: int = 0,
+                 stop: int | None = None) -> np.ndarray:
+    """Times ``start`` to ``stop`` (default: all) of ``samples`` times evenly spaced from 0 to
+    ``duration`` s, both ends included: the same numbers as ``np.linspace``, piece by piece."""
     if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
         raise ExcavatorError(f"samples must be a whole number of at least 2, got {samples}")
-    if not (math.isfinite(duration) and duration > 0):
-        raise ExcavatorError(f"duration must be a positive number of seconds, got {duration}")
-    return np.linspace(0.0, duration, int(samples))
+    if not (math.isfinite(duration) and 0 < duration <= MAX_DURATION):
+        raise ExcavatorError("duration must be a positive number of seconds, at most "
+                             f"{MAX_DURATION:g}, got {duration}")
+    stop = int(samples) if stop is None else stop
+    t = np.arange(start, stop, dtype=float) * (duration / (samples - 1)) + 0.0
+    if stop == samples and stop > start:
+        t[-1] = duration
+    return t
+
+
+def _move_piece(model: ExcavatorModel, t: np.ndarray, method: str,
+                tip_force: np.ndarray | None) -> Operation:
+    return _finish(model, method, tip_force, t,
+                   *_in_chunks(model.threads, partial(_move, model.params), t))
 
 
 def move_operation(model: ExcavatorModel, samples: int = 301, duration: float = MOVE_PERIOD,
@@ -126,8 +156,25 @@ def move_operation(model: ExcavatorModel, samples: int = 301, duration: float = 
 
     Joint angles by inverse kinematics (eqs. 34-39, swing angle corrected), rates exactly
     through point 3's Jacobian, then ``analyse`` with ``method`` and ``tip_force``. One period
-    is 3 s.
+    is 3 s. Raises ExcavatorError if the samples would not fit in the memory budget
+    (``move_operation_chunks`` streams them instead).
     """
     t = sample_times(samples, duration)
-    return _finish(model, method, tip_force, t,
-                   *_in_chunks(model.threads, partial(_move, model.params), t))
+    require(samples * BYTES_PER_SAMPLE, f"the move operation of {samples} samples")
+    return _move_piece(model, t, method, tip_force)
+
+
+def move_operation_chunks(model: ExcavatorModel, samples: int = 301,
+                          duration: float = MOVE_PERIOD, method: str = "rnea",
+                          tip_force: np.ndarray | None = None,
+                          chunk: int = STREAM_CHUNK) -> Iterator[Operation]:
+    """The move operation of ``move_operation``, in pieces of at most ``chunk`` samples.
+
+    Errors name the sample's index in the whole operation."""
+    sample_times(samples, duration, 0, 0)  # checks the arguments before the first piece
+    for start in range(0, samples, chunk):
+        t = sample_times(samples, duration, start, min(start + chunk, samples))
+        try:
+            yield _move_piece(model, t, method, tip_force)
+        except SampleError as error:
+            raise error.shifted(start) from None

@@ -5,11 +5,19 @@ bucket of the section LOAD ON THE BUCKET, and our labelled assumptions. Both the
 this module read it. It is loaded with YAML's safe loader: a parameter file is data, never code.
 On load every field is checked (name, type, unit, sign, inertia physics) and converted to SI:
 lengths in m, angles in rad, masses in kg, inertia in kg m^2.
+
+A parameter file is untrusted data (SECURITY.md): it is read whole only up to MAX_FILE_BYTES,
+YAML anchors and aliases are refused before anything is built from them, a duplicate key is
+an error, and every number must lie in a range wide enough for any excavator (RANGES) before
+any arithmetic runs. Numbers may be written in any float syntax (``1.2e3``, ``.5``,
+``1_000``); ``.nan`` and ``.inf`` are refused.
 """
 
 from __future__ import annotations
 
 import math
+import re
+from collections.abc import Hashable
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -19,13 +27,16 @@ import numpy as np
 import yaml
 
 from .errors import ParameterError
+from .text import read_text, short
 
 __all__ = [
     "Link", "Parameters", "default_parameter_file", "inertia_tensor", "load_parameters", "urdf_dir",
 ]
 
 SCHEMA_VERSION = "excavator-parameters/1"
-_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's is ten times faster
+MAX_FILE_BYTES = 1_000_000
+"""Largest parameter file read (bytes): the paper's is about 12 kB."""
+_BASE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's is ten times faster
 LINK_NAMES = ("base", "boom", "stick", "bucket")
 JOINT_NAMES = ("swing", "boom", "stick", "bucket")
 
@@ -35,6 +46,11 @@ _LENGTH, _ANGLE, _MASS, _SIGN, _INERTIA, _LIMITS, _POSITIVE, _DIAMETER, _PRESSUR
 _UNITS = {_LENGTH: "m", _ANGLE: "deg", _MASS: "kg", _SIGN: "1", _INERTIA: "kg m^2",
           _LIMITS: "deg", _DIAMETER: "mm", _PRESSURE: "MPa"}
 _SCALE = {_DIAMETER: 1e-3, _PRESSURE: 1e6}  # to SI
+RANGES = {_LENGTH: 100.0, _ANGLE: 360.0, _LIMITS: 360.0, _MASS: 1e6, _DIAMETER: 1e5,
+          _PRESSURE: 1e4, _INERTIA: 1e10, _POSITIVE: 1e6, _SIGN: 1.0}
+"""Largest magnitude of a value of each kind, in the file's units: lengths 100 m, angles
+360 deg, masses 10^6 kg, diameters 10^5 mm (100 m), pressures 10^4 MPa, inertia entries
+10^10 kg m^2 (10^6 kg at 100 m), and any other positive quantity 10^6 in its unit."""
 _LEAF_KEYS = {"value", "unit", "symbol"}
 _LEAF_OPTIONAL = {"assumption", "note"}
 
@@ -65,6 +81,28 @@ _SCHEMA: dict[str, Any] = {
     "limits": dict.fromkeys(JOINT_NAMES, _LIMITS),
     "drawing": _fields(_ANGLE, "swing_H1", "boom_H2", "stick_C3"),
 }
+
+
+class _Loader(_BASE_LOADER):  # type: ignore[misc,valid-type]
+    """The safe loader, with any float syntax, and duplicate keys refused."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        seen: dict[Any, int] = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            line = key_node.start_mark.line + 1
+            if isinstance(key, Hashable) and key in seen:
+                raise ParameterError(f"{short(key)}: duplicate key at lines {seen[key]} and "
+                                     f"{line}")
+            seen[key] = line
+        return super().construct_mapping(node, deep)
+
+
+# YAML 1.1 wants a sign and a dot in an exponent (1.2e+3); take any float syntax of YAML 1.2.
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."))
 
 
 @dataclass(frozen=True)
@@ -98,10 +136,13 @@ class Parameters:
     which follow the paper's symbols (``l_01``, ``delta_L3``, ``l_B1H4``, ...); each cylinder
     also has ``bore`` and ``rod`` diameters and its ``min_length`` and ``max_length`` (m).
     ``limits[joint]`` is (lower, upper) in rad; ``relief_pressure`` in Pa and
-    ``toggle_threshold`` in m/rad are the circuit's (assumptions).
+    ``toggle_threshold`` in m/rad are the circuit's (assumptions). ``source`` is the file's
+    checked numbers in its own units, as ``{section: {key: {"value": number}}}``: all that
+    the xacro reads.
     """
 
     path: Path
+    source: dict[str, Any]
     gravity: float
     chain: dict[str, float]
     links: dict[str, Link]
@@ -152,30 +193,40 @@ def load_parameters(path: str | Path | None = None) -> Parameters:
 
 
 def _read_yaml(path: Path) -> dict[str, Any]:
+    text = read_text(path, MAX_FILE_BYTES, "parameter file", ParameterError)
     try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as error:
-        raise ParameterError(f"{path}: cannot read parameter file: {error.strerror}") from None
-    try:
-        raw = yaml.load(text, Loader=_SAFE_LOADER)
+        _refuse_aliases(text)
+        raw = yaml.load(text, Loader=_Loader)  # a safe loader: no object tags
     except yaml.YAMLError as error:
         mark = getattr(error, "problem_mark", None)
         line = f" at line {mark.line + 1}" if mark else ""
         raise ParameterError(f"{path}: not valid YAML{line}") from None
+    except ParameterError as error:
+        raise ParameterError(f"{path}: {error}") from None
     if not isinstance(raw, dict):
         raise ParameterError(f"{path}: a parameter file is a YAML mapping")
     return raw
 
 
+def _refuse_aliases(text: str) -> None:
+    """Refuse YAML anchors and aliases before anything is built: an alias "bomb" expands a
+    small file into gigabytes."""
+    for event in yaml.parse(text, Loader=_BASE_LOADER):
+        if isinstance(event, yaml.AliasEvent) or getattr(event, "anchor", None) is not None:
+            raise ParameterError(f"line {event.start_mark.line + 1}: YAML anchors and aliases "
+                                 "are not allowed in a parameter file")
+
+
 def _build(path: Path, raw: dict[str, Any]) -> Parameters:
     if raw.get("schema") != SCHEMA_VERSION:
-        raise ParameterError(f"schema: must be {SCHEMA_VERSION!r}, got {raw.get('schema')!r}")
+        raise ParameterError(f"schema: must be {SCHEMA_VERSION!r}, got {short(raw.get('schema'))}")
     values = _section(_SCHEMA, {k: v for k, v in raw.items() if k != "schema"}, "")
     links = {name: _link(values["links"][name], f"links.{name}") for name in LINK_NAMES}
     for name, cylinder in values["cylinders"].items():
         _check_cylinder(cylinder, f"cylinders.{name}")
     return Parameters(
         path=path,
+        source=_source(_SCHEMA, raw),
         gravity=values["gravity"],
         chain=values["chain"],
         links=links,
@@ -194,7 +245,7 @@ def _section(schema: dict[str, Any], raw: Any, where: str) -> dict[str, Any]:
         raise ParameterError(f"{where.rstrip('.') or 'file'}: must be a mapping")
     unknown = sorted(set(map(str, raw)) - set(schema))
     if unknown:
-        raise ParameterError(f"{where}{unknown[0]}: unknown key")
+        raise ParameterError(f"{where}{short(unknown[0], quote=False)}: unknown key")
     out = {}
     for key, spec in schema.items():
         if key not in raw:
@@ -214,35 +265,44 @@ def _leaf(spec: str | tuple[str, str], raw: Any, where: str) -> Any:
     if missing := sorted(_LEAF_KEYS - keys):
         raise ParameterError(f"{where}.{missing[0]}: missing key")
     if unknown := sorted(keys - _LEAF_KEYS - _LEAF_OPTIONAL):
-        raise ParameterError(f"{where}.{unknown[0]}: unknown key")
+        raise ParameterError(f"{where}.{short(unknown[0], quote=False)}: unknown key")
     if raw["unit"] != unit:
-        raise ParameterError(f"{where}.unit: must be {unit!r}, got {raw['unit']!r}")
+        raise ParameterError(f"{where}.unit: must be {unit!r}, got {short(raw['unit'])}")
     return _convert(kind, raw["value"], f"{where}.value")
 
 
-def _number(raw: Any, where: str) -> float:
+def _source(schema: dict[str, Any], raw: dict[str, Any]) -> dict[str, Any]:
+    """The numbers of a checked file, in its units, without its text: what the xacro reads."""
+    return {key: _source(spec, raw[key]) if isinstance(spec, dict)
+            else {"value": raw[key]["value"]} for key, spec in schema.items()}
+
+
+def _number(raw: Any, where: str, kind: str) -> float:
     if isinstance(raw, bool) or not isinstance(raw, (int, float)):
         raise ParameterError(f"{where}: must be a number, got {type(raw).__name__}")
     if not math.isfinite(raw):
         raise ParameterError(f"{where}: must be finite, got {raw}")
+    if abs(raw) > RANGES[kind]:
+        raise ParameterError(f"{where}: {raw:g} is out of range: at most {RANGES[kind]:g} "
+                             f"{_UNITS.get(kind, 'in its unit')} in magnitude")
     return float(raw)
 
 
-def _vector(raw: Any, size: int, where: str) -> list[float]:
+def _vector(raw: Any, size: int, where: str, kind: str) -> list[float]:
     if not isinstance(raw, list) or len(raw) != size:
         raise ParameterError(f"{where}: must be a list of {size} numbers")
-    return [_number(x, f"{where}[{i}]") for i, x in enumerate(raw)]
+    return [_number(x, f"{where}[{i}]", kind) for i, x in enumerate(raw)]
 
 
 def _convert(kind: str, raw: Any, where: str) -> Any:
     if kind == _INERTIA:
-        return _vector(raw, 6, where)
+        return _vector(raw, 6, where, kind)
     if kind == _LIMITS:
-        lower, upper = _vector(raw, 2, where)
+        lower, upper = _vector(raw, 2, where, kind)
         if not lower < upper:
             raise ParameterError(f"{where}: lower limit {lower} must be below upper {upper}")
         return math.radians(lower), math.radians(upper)
-    value = _number(raw, where)
+    value = _number(raw, where, kind)
     if kind == _ANGLE:
         return math.radians(value)
     if kind == _SIGN:

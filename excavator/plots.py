@@ -6,19 +6,20 @@ matplotlib is imported here only, with its non-interactive Agg backend.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, BinaryIO
 
 import numpy as np
 
-from .capacity import Envelope
+from .capacity import EnvelopeExtremes
 from .circuit import duty
 from .digging import DiggingForces
 from .hydraulics import CYLINDERS
 from .operation import Operation
 from .parameters import Parameters
 
-__all__ = ["plot_all", "plot_envelope"]
+__all__ = ["PLOT_NAMES", "plot_all", "plot_envelope"]
 
 _UNITS = {"angle": ("joint angle", "deg"), "force": ("cylinder force", "kN"),
           "tau": ("joint torque", "kN m"), "pressure": ("working-side pressure", "MPa")}
@@ -33,9 +34,9 @@ def _pyplot() -> Any:
     return plt
 
 
-def _save(fig: Any, path: Path) -> Path:
+def _save(fig: Any, path: Target) -> Target:
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, format="png")
     _pyplot().close(fig)
     return path
 
@@ -49,35 +50,41 @@ def _curves(ax: Any, t: np.ndarray, values: np.ndarray, quantity: str, title: st
     ax.legend()
 
 
+PLOT_NAMES = ("fig6_joint_angles.png", "fig7_cylinder_forces_loaded.png",
+              "fig8_unloaded_torques_forces.png", "pressures.png", "digging_forces.png")
+"""The files of ``plot_all``, in the order written."""
+Target = Path | BinaryIO
+
+
 def plot_all(params: Parameters, loaded: Operation, empty: Operation, digging: DiggingForces,
-             folder: Path) -> list[Path]:
-    """Write the PNGs into ``folder``; return their paths."""
+             target: Callable[[str], Target]) -> list[Target]:
+    """Draw the PNGs of PLOT_NAMES, each saved into ``target(name)`` (a path or a binary
+    stream); return the targets."""
     plt = _pyplot()
-    folder.mkdir(parents=True, exist_ok=True)
     out = []
     fig, ax = plt.subplots(figsize=(7, 4))
     _curves(ax, loaded.t, np.degrees(loaded.q), "angle",
             "Figure 6: joint angles over the move path (eqs. 33-39)")
-    out.append(_save(fig, folder / "fig6_joint_angles.png"))
+    out.append(_save(fig, target("fig6_joint_angles.png")))
     fig, ax = plt.subplots(figsize=(7, 4))
     _curves(ax, loaded.t, loaded.force / 1e3, "force",
             "Figure 7: cylinder forces, move operation with load")
-    out.append(_save(fig, folder / "fig7_cylinder_forces_loaded.png"))
+    out.append(_save(fig, target("fig7_cylinder_forces_loaded.png")))
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4))
     _curves(left, empty.t, empty.tau / 1e3, "tau", "Figure 8a: joint torques, no load")
     _curves(right, empty.t, empty.force / 1e3, "force", "Figure 8b: cylinder forces, no load")
-    out.append(_save(fig, folder / "fig8_unloaded_torques_forces.png"))
+    out.append(_save(fig, target("fig8_unloaded_torques_forces.png")))
     fig, ax = plt.subplots(figsize=(7, 4))
     _curves(ax, loaded.t, duty(params, loaded).pressure / 1e6, "pressure",
             "Working-side pressures, move operation with load")
     ax.axhline(params.relief_pressure / 1e6, color="k", ls="--", label="relief")
     ax.legend()
-    out.append(_save(fig, folder / "pressures.png"))
-    out.append(_digging(plt, digging, folder / "digging_forces.png"))
+    out.append(_save(fig, target("pressures.png")))
+    out.append(_digging(plt, digging, target("digging_forces.png")))
     return out
 
 
-def _digging(plt: Any, digging: DiggingForces, path: Path) -> Path:
+def _digging(plt: Any, digging: DiggingForces, path: Target) -> Target:
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4))
     left.plot(np.degrees(digging.bucket_angle), digging.breakout / 1e3)
     left.set(xlabel="bucket angle θ4 [deg]", ylabel="tip force [kN]",
@@ -90,13 +97,12 @@ def _digging(plt: Any, digging: DiggingForces, path: Path) -> Path:
     return _save(fig, path)
 
 
-def plot_envelope(envelope: Envelope, points: int, path: Path) -> Path:
+def plot_envelope(envelope: EnvelopeExtremes, path: Target) -> Target:
     """Heat maps of the largest static |F| over the bucket angle, per boom and stick angle,
-    for the boom, stick and bucket cylinders."""
+    for the boom, stick and bucket cylinders, as a PNG."""
     plt = _pyplot()
-    q = envelope.q.reshape(points, points, points, 4)
-    force = np.abs(envelope.force).reshape(points, points, points, 4).max(axis=2) / 1e3
-    boom, stick = np.degrees(q[:, 0, 0, 1]), np.degrees(q[0, :, 0, 2])
+    force = envelope.heat / 1e3
+    boom, stick = np.degrees(envelope.boom), np.degrees(envelope.stick)
     fig, axes = plt.subplots(1, 3, figsize=(14, 4))
     for ax, k in zip(axes, (1, 2, 3), strict=True):
         image = ax.pcolormesh(stick, boom, force[..., k], shading="auto")

@@ -10,7 +10,7 @@ plant's, for instance one without the payload, to show what an unknown load cost
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,6 +18,7 @@ import pinocchio as pin
 
 from .circuit import areas
 from .dynamics import inverse_dynamics
+from .errors import ExcavatorError
 from .hydraulics import cylinder_forces, cylinder_lengths, extension_rates
 from .kinematics import inverse_kinematics, joint_rates, link_poses, move_path
 from .model import ExcavatorModel
@@ -25,9 +26,15 @@ from .operation import Operation
 from .parameters import Parameters
 
 __all__ = [
-    "INTEGRATORS", "ComputedTorque", "Reference", "Simulation", "euler_step", "forward_dynamics",
-    "integrate", "move_reference", "rk4_step", "simulate",
+    "BYTES_PER_STEP", "INTEGRATORS", "STREAM_STEPS", "ComputedTorque", "Reference", "Simulation",
+    "euler_step", "forward_dynamics", "integrate", "joined", "move_reference", "rk4_step",
+    "simulate", "simulate_pieces",
 ]
+
+STREAM_STEPS = 8192
+"""Samples per piece of a streamed simulation."""
+BYTES_PER_STEP = 2048
+"""Memory (bytes) one sample of a whole simulation takes, with its playback: an estimate."""
 
 State = np.ndarray  # (q, qd) stacked: shape (2 n,)
 Derivative = Callable[[float, State], State]
@@ -71,23 +78,32 @@ def forward_dynamics(model: ExcavatorModel, q: np.ndarray, qd: np.ndarray,
 
 @dataclass(frozen=True)
 class Reference:
-    """A joint trajectory to track, sampled every dt/2 from t = 0: ``q``, ``qd``, ``qdd``."""
+    """A joint trajectory to track, sampled every dt: ``q``, ``qd``, ``qdd`` at the times
+    ``(start + i) dt``. The controller reads it at the start of each step only (it holds its
+    forces over the step), so no samples between steps are needed."""
 
     dt: float
     q: np.ndarray
     qd: np.ndarray
     qdd: np.ndarray
+    start: int = 0
 
     def at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        i = round(2 * t / self.dt)
+        i = round(t / self.dt) - self.start
         return self.q[i], self.qd[i], self.qdd[i]
 
+    def piece(self, start: int, stop: int) -> Reference:
+        """The samples ``start`` to ``stop`` (exclusive), counted from t = 0."""
+        a, b = start - self.start, stop - self.start
+        return Reference(self.dt, self.q[a:b], self.qd[a:b], self.qdd[a:b], start)
 
-def move_reference(params: Parameters, dt: float, steps: int) -> Reference:
-    """The move operation (eq. 33, eqs. 34-39) as a Reference for ``steps`` steps of dt."""
-    path = move_path(np.arange(2 * steps + 1) * dt / 2)
+
+def move_reference(params: Parameters, dt: float, steps: int, start: int = 0) -> Reference:
+    """The move operation (eq. 33, eqs. 34-39) as a Reference at the samples ``start`` to
+    ``steps`` (both included) of dt."""
+    path = move_path(np.arange(start, steps + 1) * dt)
     q = inverse_kinematics(params, path.p)
-    return Reference(dt, q, *joint_rates(params, q, path.pd, path.pdd))
+    return Reference(dt, q, *joint_rates(params, q, path.pd, path.pdd), start)
 
 
 @dataclass
@@ -145,28 +161,63 @@ def _torques(model: ExcavatorModel, q: np.ndarray, force: np.ndarray) -> np.ndar
     return force * dl_dq
 
 
+def _rollout(plant: ExcavatorModel, controller: ComputedTorque, reference: Reference,
+             x: State, force: np.ndarray | None, steps: int,
+             step: Callable[[Derivative, float, State, float], State]
+             ) -> tuple[np.ndarray, np.ndarray, State, np.ndarray | None]:
+    """States and held forces at the samples of ``reference`` (one piece), from state ``x``;
+    the sample ``steps`` is the last, where the previous force is repeated."""
+    dt, n, count = reference.dt, len(x) // 2, len(reference.q)
+    states, forces = np.empty((count, 2 * n)), np.empty((count, n))
+    for j in range(count):
+        i = reference.start + j
+        states[j] = x
+        if i < steps:
+            force = controller.forces(x[:n], x[n:], reference.at(i * dt))
+
+            def f(_t: float, s: State, force: np.ndarray = force) -> State:
+                tau = _torques(plant, s[:n], force)[0]
+                return np.concatenate([s[n:], forward_dynamics(plant, s[:n], s[n:], tau)])
+
+            x = step(f, i * dt, x, dt)
+        forces[j] = force
+    return states, forces, x, force
+
+
+def simulate_pieces(plant: ExcavatorModel, controller: ComputedTorque,
+                    reference: Callable[[int, int], Reference], q0: np.ndarray,
+                    qd0: np.ndarray, steps: int, integrator: str = "rk4",
+                    chunk: int = STREAM_STEPS) -> Iterator[Simulation]:
+    """``simulate``, yielded in pieces of at most ``chunk`` samples, so that memory does not
+    grow with the number of steps. ``reference(start, stop)`` gives the reference at the
+    samples ``start`` to ``stop`` (exclusive)."""
+    step = INTEGRATORS[integrator]
+    x, force = np.concatenate([q0, qd0]), None
+    for start in range(0, steps + 1, chunk):
+        piece = reference(start, min(start + chunk, steps + 1))
+        states, forces, x, force = _rollout(plant, controller, piece, x, force, steps, step)
+        n = len(q0)
+        q, qd = states[:, :n], states[:, n:]
+        point3 = link_poses(plant.params, q)["bucket"][1]
+        error = np.linalg.norm(point3 - link_poses(plant.params, piece.q)["bucket"][1], axis=1)
+        t = (start + np.arange(len(q))) * piece.dt
+        yield Simulation(t, q, qd, forces, _torques(plant, q, forces), error, plant)
+
+
+def joined(pieces: list[Simulation]) -> Simulation:
+    """One Simulation of its ``pieces``, in time order."""
+    def cat(name: str) -> np.ndarray:
+        return np.concatenate([getattr(p, name) for p in pieces])
+
+    return Simulation(cat("t"), cat("q"), cat("qd"), cat("force"), cat("tau"), cat("error"),
+                      pieces[0].plant)
+
+
 def simulate(plant: ExcavatorModel, controller: ComputedTorque, reference: Reference,
              q0: np.ndarray, qd0: np.ndarray, steps: int, integrator: str = "rk4") -> Simulation:
     """Track ``reference`` from (q0, qd0) for ``steps`` steps of reference.dt."""
-    dt, n = reference.dt, len(q0)
-    step = INTEGRATORS[integrator]
-    x = np.concatenate([q0, qd0])
-    states, forces = [x], []
-    for i in range(steps):
-        force = controller.forces(x[:n], x[n:], reference.at(i * dt))
-
-        def f(_t: float, s: State, force: np.ndarray = force) -> State:
-            tau = _torques(plant, s[:n], force)[0]
-            return np.concatenate([s[n:], forward_dynamics(plant, s[:n], s[n:], tau)])
-
-        x = step(f, i * dt, x, dt)
-        states.append(x)
-        forces.append(force)
-    forces.append(forces[-1])
-    states, forces = np.array(states), np.array(forces)
-    q, qd = states[:, :n], states[:, n:]
-    tau = _torques(plant, q, forces)
-    ref = reference.q[::2][:steps + 1]
-    point3 = link_poses(plant.params, q)["bucket"][1]
-    error = np.linalg.norm(point3 - link_poses(plant.params, ref)["bucket"][1], axis=1)
-    return Simulation(np.arange(steps + 1) * dt, q, qd, forces, tau, error, plant)
+    if steps < 1:
+        raise ExcavatorError(f"a simulation needs at least one step, got {steps}")
+    (sim,) = simulate_pieces(plant, controller, reference.piece, q0, qd0, steps, integrator,
+                             chunk=steps + 1)
+    return sim

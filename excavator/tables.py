@@ -12,9 +12,13 @@ the broken limits per sample, and end with the peaks, energies and feasibility.
 
 from __future__ import annotations
 
+import io
 import json
+import tempfile
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TextIO
 
 import numpy as np
 
@@ -24,8 +28,8 @@ from .operation import Operation
 from .parameters import Parameters
 from .simulation import Simulation
 
-__all__ = ["COLUMNS", "FORMATS", "SIMULATION_COLUMNS", "Report", "format_report",
-           "format_simulation", "peak_forces"]
+__all__ = ["COLUMNS", "FORMATS", "SIMULATION_COLUMNS", "Report", "SimulationTotals", "Totals",
+           "energies", "peak_forces", "write_report", "write_simulation"]
 
 _QUANTITIES = ("q", "qd", "qdd", "tau", "length", "force")
 _CIRCUIT = ("pressure", "flow", "power")
@@ -37,6 +41,7 @@ FORMATS = ("table", "csv", "json", "markdown")
 SIMULATION_COLUMNS = ("t", *(f"{name}{k}" for name in ("q", "qd", "force") for k in range(1, 5)),
                       "error")
 _LITRES_PER_MINUTE = 60e3  # per m^3/s
+_BLOCK = 4096  # rows formatted and written at once: bounded memory, few writes
 
 
 @dataclass(frozen=True)
@@ -69,35 +74,126 @@ def peak_forces(op: Operation) -> list[dict[str, float | str | None]]:
     the first times (s) they are reached, to 1e-9 relative (the move repeats itself every
     1.5 s, so its peaks come in equal pairs); None where the cylinder never pushes, or never
     pulls."""
-    rows = []
-    for k, name in enumerate(CYLINDERS):
-        f = op.force[:, k]
-        tie = 1e-9 * np.abs(f).max()
-        i, j = int(np.argmax(f >= f.max() - tie)), int(np.argmax(f <= f.min() + tie))
-        push = (float(f[i]), float(op.t[i])) if f[i] > 0 else (None, None)
-        pull = (float(f[j]), float(op.t[j])) if f[j] < 0 else (None, None)
-        rows.append({"cylinder": name, "push": push[0], "t_push": push[1],
-                     "pull": pull[0], "t_pull": pull[1]})
-    return rows
+    totals = Totals()
+    totals.add_peaks(op)
+    return totals.peak_rows()
 
 
 def energies(report: Report) -> tuple[np.ndarray, np.ndarray]:
     """Per cylinder, the energy it delivers (J, >= 0) and the energy the load returns to it
     (J, <= 0): trapezoidal integrals of max(P, 0) and min(P, 0) over time."""
-    power, t = report.duty.power, report.op.t
-    return (np.trapezoid(np.maximum(power, 0), t, axis=0),
-            np.trapezoid(np.minimum(power, 0), t, axis=0))
+    totals = Totals()
+    totals.add(report)
+    return totals.delivered, totals.returned
 
 
-def _csv(columns: tuple[str, ...], matrix: np.ndarray) -> str:
-    lines = [",".join(columns)]
-    lines += (",".join(f"{x:.12g}" for x in row) for row in matrix)
-    return "\n".join(lines) + "\n"
+class _Peak:
+    """The first sample within 1e-9 relative of the largest value so far of ``sign`` F, one
+    cylinder, over pieces of an operation in time order."""
+
+    def __init__(self, sign: float) -> None:
+        self.sign, self.best, self.value, self.time, self.scale = sign, -np.inf, 0.0, 0.0, 0.0
+
+    def add(self, t: np.ndarray, f: np.ndarray) -> None:
+        self.scale = max(self.scale, float(np.abs(f).max()))
+        tie = 1e-9 * self.scale
+        signed = self.sign * f
+        best = float(signed.max())
+        if best > self.best + tie:
+            i = int(np.argmax(signed >= best - tie))
+            self.best, self.value, self.time = best, float(f[i]), float(t[i])
+        self.best = max(self.best, best)
+
+    def result(self) -> tuple[float | None, float | None]:
+        return (self.value, self.time) if self.sign * self.value > 0 else (None, None)
 
 
-def _json(columns: tuple[str, ...], matrix: np.ndarray) -> str:
-    rows = [dict(zip(columns, map(float, row), strict=True)) for row in matrix]
-    return json.dumps(rows, indent=1) + "\n"
+class Totals:
+    """What the summary of a report needs, gathered piece by piece in time order: peaks,
+    peak pressures and flows, energies and the broken limits."""
+
+    def __init__(self) -> None:
+        self.peaks = [(_Peak(1.0), _Peak(-1.0)) for _ in CYLINDERS]
+        self.pressure, self.flow = np.zeros(4), np.zeros(4)
+        self.delivered, self.returned = np.zeros(4), np.zeros(4)
+        self._last: tuple[float, np.ndarray] | None = None
+        self._broken: dict[tuple[str, int], list[float]] = {}
+
+    def add_peaks(self, op: Operation) -> None:
+        for k, (push, pull) in enumerate(self.peaks):
+            push.add(op.t, op.force[:, k])
+            pull.add(op.t, op.force[:, k])
+
+    def add(self, report: Report) -> None:
+        op, load = report.op, report.duty
+        self.add_peaks(op)
+        self.pressure = np.maximum(self.pressure, load.pressure.max(axis=0))
+        self.flow = np.maximum(self.flow, np.abs(load.flow).max(axis=0))
+        t, power = op.t, load.power
+        if self._last is not None:  # the trapezoid between the last piece and this one
+            t, power = np.concatenate([[self._last[0]], t]), np.vstack([self._last[1], power])
+        self.delivered += np.trapezoid(np.maximum(power, 0), t, axis=0)
+        self.returned += np.trapezoid(np.minimum(power, 0), t, axis=0)
+        self._last = (float(op.t[-1]), load.power[-1])
+        self._add_broken(report)
+
+    def _add_broken(self, report: Report) -> None:
+        for kind in _FLAGS:
+            excess = getattr(report.feasibility, kind)
+            for k in range(4):
+                bad = excess[:, k] > 0
+                if not bad.any():
+                    continue
+                worst = int(np.argmax(excess[:, k]))
+                amount = float(excess[worst, k])
+                seen = self._broken.setdefault(
+                    (kind, k), [float(report.op.t[int(np.argmax(bad))]), 0.0, -np.inf])
+                if amount > seen[2]:
+                    seen[1:] = [float(report.op.t[worst]), amount]
+
+    def peak_rows(self) -> list[dict[str, float | str | None]]:
+        rows = []
+        for name, (push, pull) in zip(CYLINDERS, self.peaks, strict=True):
+            (f_push, t_push), (f_pull, t_pull) = push.result(), pull.result()
+            rows.append({"cylinder": name, "push": f_push, "t_push": t_push,
+                         "pull": f_pull, "t_pull": t_pull})
+        return rows
+
+    @property
+    def violations(self) -> list[Violation]:
+        """Every cylinder and limit broken, in the order of Feasibility.violations."""
+        return [Violation(kind, CYLINDERS[k], *self._broken[kind, k])
+                for kind in _FLAGS for k in range(4) if (kind, k) in self._broken]
+
+
+def _csv_header(columns: tuple[str, ...]) -> str:
+    return ",".join(columns) + "\n"
+
+
+def _csv_rows(matrix: np.ndarray) -> Iterator[str]:
+    for start in range(0, len(matrix), _BLOCK):
+        yield "".join(",".join(f"{x:.12g}" for x in row) + "\n"
+                      for row in matrix[start:start + _BLOCK])
+
+
+class _Json:
+    """A JSON list of objects written row by row, as ``json.dumps(rows, indent=1)`` would."""
+
+    def __init__(self, stream: TextIO, columns: tuple[str, ...]) -> None:
+        self.stream, self.columns, self.first = stream, columns, True
+
+    def rows(self, matrix: np.ndarray) -> None:
+        for start in range(0, len(matrix), _BLOCK):
+            parts = []
+            for row in matrix[start:start + _BLOCK]:
+                text = json.dumps(dict(zip(self.columns, map(float, row), strict=True)),
+                                  indent=1, allow_nan=False)
+                parts.append(("[\n" if self.first else ",\n") + " " + text.replace("\n", "\n "))
+                self.first = False
+            self.stream.write("".join(parts))
+
+    def close(self) -> None:
+        self.stream.write("[]\n" if self.first else "\n]\n")
 
 
 def _flags(flags: Feasibility, i: int) -> str:
@@ -106,11 +202,12 @@ def _flags(flags: Feasibility, i: int) -> str:
     return " ".join(broken) or "-"
 
 
-def _human_rows(report: Report) -> tuple[list[str], list[list[str]]]:
+_HEADER = ["t [s]", *(f"{c} θ [deg]" for c in CYLINDERS), *(f"{c} l [m]" for c in CYLINDERS),
+           *(f"{c} F [kN]" for c in CYLINDERS), *(f"{c} p [MPa]" for c in CYLINDERS), "flags"]
+
+
+def _human_rows(report: Report) -> list[list[str]]:
     op = report.op
-    header = ["t [s]", *(f"{c} θ [deg]" for c in CYLINDERS), *(f"{c} l [m]" for c in CYLINDERS),
-              *(f"{c} F [kN]" for c in CYLINDERS), *(f"{c} p [MPa]" for c in CYLINDERS),
-              "flags"]
     columns = [(op.t[:, None], 3, 1.0), (op.q, 2, 180 / np.pi), (op.length, 4, 1.0),
                (op.force, 3, 1e-3), (report.duty.pressure, 2, 1e-6)]
     rows = []
@@ -118,7 +215,7 @@ def _human_rows(report: Report) -> tuple[list[str], list[list[str]]]:
         cells = [f"{x * scale:.{digits}f}" for values, digits, scale in columns
                  for x in values[i]]
         rows.append([*cells, _flags(report.feasibility, i)])
-    return header, rows
+    return rows
 
 
 def _fmt(x: float | None, digits: int, scale: float = 1.0) -> str:
@@ -129,74 +226,180 @@ _SUMMARY_HEADER = ["cylinder", "peak push [kN]", "at t [s]", "peak pull [kN]", "
                    "peak p [MPa]", "peak |Q| [L/min]", "energy in [J]", "energy out [J]"]
 
 
-def _summary_rows(report: Report) -> list[list[str]]:
-    delivered, returned = energies(report)
-    pressure, flow = report.duty.pressure.max(axis=0), np.abs(report.duty.flow).max(axis=0)
+def _summary_rows(totals: Totals) -> list[list[str]]:
     return [[p["cylinder"], _fmt(p["push"], 3, 1e-3), _fmt(p["t_push"], 3),
-             _fmt(p["pull"], 3, 1e-3), _fmt(p["t_pull"], 3), _fmt(pressure[k], 2, 1e-6),
-             _fmt(flow[k], 2, _LITRES_PER_MINUTE), _fmt(delivered[k], 1),
-             _fmt(returned[k], 1)] for k, p in enumerate(peak_forces(report.op))]
+             _fmt(p["pull"], 3, 1e-3), _fmt(p["t_pull"], 3), _fmt(totals.pressure[k], 2, 1e-6),
+             _fmt(totals.flow[k], 2, _LITRES_PER_MINUTE), _fmt(totals.delivered[k], 1),
+             _fmt(totals.returned[k], 1)] for k, p in enumerate(totals.peak_rows())]
 
 
-def _aligned(header: list[str], rows: list[list[str]]) -> str:
-    widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(header)]
+class _Aligned:
+    """A table with right-aligned columns, two spaces apart. Rows are spooled to a temporary
+    file as they come, so that the column widths are known before the first row is written
+    and memory stays bounded."""
 
-    def line(cells: list[str]) -> str:
-        return "  ".join(c.rjust(w) for c, w in zip(cells, widths, strict=True))
+    def __init__(self, header: list[str]) -> None:
+        self.header, self.widths = header, [len(h) for h in header]
+        self.spool = tempfile.TemporaryFile("w+", encoding="utf-8")  # noqa: SIM115
 
-    return "\n".join([line(header), line(["-" * w for w in widths]), *map(line, rows)])
+    def add(self, rows: list[list[str]]) -> None:
+        for row in rows:
+            self.widths = [max(w, len(c)) for w, c in zip(self.widths, row, strict=True)]
+        self.spool.write("".join("\t".join(row) + "\n" for row in rows))
+
+    def _line(self, cells: list[str]) -> str:
+        return "  ".join(c.rjust(w) for c, w in zip(cells, self.widths, strict=True)) + "\n"
+
+    def write(self, stream: TextIO) -> None:
+        stream.write(self._line(self.header) + self._line(["-" * w for w in self.widths]))
+        self.spool.seek(0)
+        block: list[str] = []
+        for line in self.spool:
+            block.append(self._line(line.rstrip("\n").split("\t")))
+            if len(block) == _BLOCK:
+                stream.write("".join(block))
+                block = []
+        stream.write("".join(block))
+        self.spool.close()
 
 
-def _markdown(header: list[str], rows: list[list[str]]) -> str:
-    out = ["| " + " | ".join(header) + " |", "|" + "|".join("---:" for _ in header) + "|"]
-    return "\n".join(out + ["| " + " | ".join(r) + " |" for r in rows])
+class _Markdown:
+    """A Markdown table, written row by row."""
+
+    def __init__(self, stream: TextIO, header: list[str]) -> None:
+        self.stream = stream
+        stream.write("| " + " | ".join(header) + " |\n"
+                     + "|" + "|".join("---:" for _ in header) + "|\n")
+
+    def add(self, rows: list[list[str]]) -> None:
+        self.stream.write("".join("| " + " | ".join(r) + " |\n" for r in rows))
 
 
-def _feasibility_text(report: Report) -> str:
-    violations = report.violations
+def _table(header: list[str], rows: list[list[str]], markdown: bool) -> str:
+    out = io.StringIO()
+    if markdown:
+        _Markdown(out, header).add(rows)
+    else:
+        table = _Aligned(header)
+        table.add(rows)
+        table.write(out)
+    return out.getvalue().rstrip("\n")
+
+
+def _feasibility_text(violations: list[Violation]) -> str:
     if not violations:
         return "Feasible: every cylinder within its stroke, below relief and clear of toggle."
     return "Infeasible:\n" + "\n".join(f"- {v.describe()}" for v in violations)
 
 
-def _human(report: Report, title: str, markdown: bool) -> str:
-    render = _markdown if markdown else _aligned
-    heading = f"## {title}" if markdown else title
-    sub = "### " if markdown else ""
+def write_report(stream: TextIO, params: Parameters, pieces: Iterable[Operation], fmt: str,
+                 title: str = "") -> Totals:
+    """Write the operation given as ``pieces`` (in time order) to ``stream`` in ``fmt``:
+    table, csv, json or markdown. Each piece is reported and written before the next is
+    computed, so memory does not grow with the number of samples. Returns the totals, whose
+    ``violations`` a caller may check (``--strict``)."""
+    totals, markdown = Totals(), fmt == "markdown"
+    body: _Aligned | _Markdown | _Json | None = None
+    if fmt == "csv":
+        stream.write(_csv_header(COLUMNS))
+    elif fmt == "json":
+        body = _Json(stream, COLUMNS)
+    elif markdown:
+        stream.write(f"## {title}\n\n")
+        body = _Markdown(stream, _HEADER)
+    else:
+        body = _Aligned(_HEADER)
+    for op in pieces:
+        report = Report.of(params, op)
+        totals.add(report)
+        if isinstance(body, _Json):
+            body.rows(_matrix(report))
+        elif body is None:
+            stream.writelines(_csv_rows(_matrix(report)))
+        else:
+            body.add(_human_rows(report))
+    if isinstance(body, _Json):
+        body.close()
+    elif isinstance(body, _Aligned):
+        stream.write(f"{title}\n\n")
+        body.write(stream)
+    if body is not None and not isinstance(body, _Json):
+        _write_summary(stream, totals, markdown)
+    return totals
+
+
+def _write_summary(stream: TextIO, totals: Totals, markdown: bool) -> None:
     summary = ("Peaks and energies (push > 0 extends the cylinder, pull < 0 retracts it; "
                "p and Q on the working side)")
-    return (f"{heading}\n\n{render(*_human_rows(report))}\n\n{sub}{summary}\n\n"
-            f"{render(_SUMMARY_HEADER, _summary_rows(report))}\n\n"
-            f"{_feasibility_text(report)}\n")
-
-
-def format_report(report: Report, fmt: str, title: str = "") -> str:
-    """The report as text in ``fmt``: table, csv, json or markdown."""
-    if fmt == "csv":
-        return _csv(COLUMNS, _matrix(report))
-    if fmt == "json":
-        return _json(COLUMNS, _matrix(report))
-    return _human(report, title, markdown=fmt == "markdown")
+    sub = "### " if markdown else ""
+    stream.write(f"\n{sub}{summary}\n\n"
+                 f"{_table(_SUMMARY_HEADER, _summary_rows(totals), markdown)}\n\n"
+                 f"{_feasibility_text(totals.violations)}\n")
 
 
 def _simulation_matrix(sim: Simulation) -> np.ndarray:
     return np.column_stack([sim.t, sim.q, sim.qd, sim.force, sim.error])
 
 
-def format_simulation(sim: Simulation, fmt: str, title: str = "",
-                      summary: str = "") -> str:
-    """A simulation as text: CSV or JSON with SIMULATION_COLUMNS (s, rad, rad/s, N, m), or a
-    table of every 50 ms with degrees, kN and mm, then ``summary``."""
+_SIMULATION_HEADER = ["t [s]", *(f"{c} θ [deg]" for c in CYLINDERS),
+                      *(f"{c} F [kN]" for c in CYLINDERS), "error [mm]"]
+
+
+@dataclass
+class SimulationTotals:
+    """What a simulation's summary needs, gathered piece by piece: point 3's error at the
+    start, its largest after 1 s (None before), at the end, and the last time (s)."""
+
+    start: float = 0.0
+    late: float | None = None
+    end: float = 0.0
+    t: float = 0.0
+    samples: int = 0
+
+    def add(self, sim: Simulation) -> None:
+        if self.samples == 0:
+            self.start = float(sim.error[0])
+        late = sim.t >= 1.0
+        if late.any():
+            self.late = max(self.late or 0.0, float(sim.error[late].max()))
+        self.end, self.t = float(sim.error[-1]), float(sim.t[-1])
+        self.samples += len(sim.t)
+
+
+def write_simulation(stream: TextIO, pieces: Iterable[Simulation], fmt: str, dt: float,
+                     title: str = "", summary: Callable[[SimulationTotals], str] | None = None
+                     ) -> SimulationTotals:
+    """Write a simulation given as ``pieces`` (in time order): CSV or JSON with
+    SIMULATION_COLUMNS (s, rad, rad/s, N, m), or a table of every 50 ms with degrees, kN and
+    mm, then ``summary(totals)``. Memory does not grow with the number of steps."""
+    totals = SimulationTotals()
+    every = max(1, round(0.05 / dt))
+    body: _Aligned | _Markdown | _Json | None = None
     if fmt == "csv":
-        return _csv(SIMULATION_COLUMNS, _simulation_matrix(sim))
-    if fmt == "json":
-        return _json(SIMULATION_COLUMNS, _simulation_matrix(sim))
-    every = max(1, round(0.05 / (sim.t[1] - sim.t[0])))
-    header = ["t [s]", *(f"{c} θ [deg]" for c in CYLINDERS), *(f"{c} F [kN]" for c in CYLINDERS),
-              "error [mm]"]
-    rows = [[f"{sim.t[i]:.3f}", *(f"{np.degrees(x):.3f}" for x in sim.q[i]),
-             *(f"{f / 1e3:.3f}" for f in sim.force[i]), f"{1e3 * sim.error[i]:.4f}"]
-            for i in range(0, len(sim.t), every)]
-    render = _markdown if fmt == "markdown" else _aligned
-    heading = f"## {title}" if fmt == "markdown" else title
-    return f"{heading}\n\n{render(header, rows)}\n\n{summary}\n"
+        stream.write(_csv_header(SIMULATION_COLUMNS))
+    elif fmt == "json":
+        body = _Json(stream, SIMULATION_COLUMNS)
+    elif fmt == "markdown":
+        stream.write(f"## {title}\n\n")
+        body = _Markdown(stream, _SIMULATION_HEADER)
+    else:
+        body = _Aligned(_SIMULATION_HEADER)
+    for sim in pieces:
+        first = totals.samples
+        totals.add(sim)
+        if isinstance(body, _Json):
+            body.rows(_simulation_matrix(sim))
+        elif body is None:
+            stream.writelines(_csv_rows(_simulation_matrix(sim)))
+        else:
+            body.add([[f"{sim.t[i]:.3f}", *(f"{np.degrees(x):.3f}" for x in sim.q[i]),
+                       *(f"{f / 1e3:.3f}" for f in sim.force[i]), f"{1e3 * sim.error[i]:.4f}"]
+                      for i in range((-first) % every, len(sim.t), every)])
+    if isinstance(body, _Json):
+        body.close()
+    elif isinstance(body, _Aligned):
+        stream.write(f"{title}\n\n")
+        body.write(stream)
+    if body is not None and not isinstance(body, _Json):
+        stream.write(f"\n{summary(totals) if summary else ''}\n")
+    return totals

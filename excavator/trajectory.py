@@ -9,26 +9,50 @@ Two forms, told apart by the header (SI units: s, m, rad; comma-separated, one h
 Either may add ``fx, fy, fz``: a force (N, frame I) on the machine at the tooth tip, such as
 the soil's when digging. The samples are interpolated by a cubic spline (not-a-knot), whose
 exact first and second derivatives give the rates: no finite differences of raw samples.
+
+A trajectory file is untrusted data (SECURITY.md): it is read up to MAX_FILE_BYTES, decoded
+as UTF-8 with or without a byte-order mark, and every value is checked against a range wide
+enough for any excavator (times within 10^6 s and at least MIN_STEP apart, lengths within
+100 m, angles within the joint limits, forces within 10^9 N) before any arithmetic runs.
+The operation is then computed and written in pieces (``trajectory_pieces``).
 """
 
 from __future__ import annotations
 
 import csv
+import io
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from .budget import require
 from .errors import ExcavatorError, SampleError
-from .kinematics import inverse_pose, pose_rates
+from .kinematics import check_limits, inverse_pose, pose_rates
 from .model import ExcavatorModel
-from .operation import Operation, analyse
+from .operation import STREAM_CHUNK, Operation, analyse
+from .parameters import Parameters
+from .text import read_text, short
 
-__all__ = ["MIN_SAMPLES", "TrajectoryFile", "load_trajectory", "trajectory_operation"]
+__all__ = [
+    "MAX_FILE_BYTES", "MIN_SAMPLES", "MIN_STEP", "TrajectoryFile", "load_trajectory",
+    "trajectory_operation", "trajectory_pieces",
+]
 
 MIN_SAMPLES = 4
 """Fewest samples a trajectory file may hold: a not-a-knot cubic spline needs four."""
+MAX_FILE_BYTES = 256 << 20
+"""Largest trajectory file read (bytes): about 4 million rows of joint angles."""
+MIN_STEP = 1e-6
+"""Shortest time between two rows (s): the spline's rates would overflow below it."""
+BYTES_PER_ROW = 512
+"""Memory (bytes) per row of a loaded trajectory and its spline: an estimate, rounded up."""
+_RANGES = {"t": 1e6, "x3": 100.0, "y3": 100.0, "z3": 100.0, "pitch": 100.0,
+           "q1": 100.0, "q2": 100.0, "q3": 100.0, "q4": 100.0,
+           "fx": 1e9, "fy": 1e9, "fz": 1e9}
+"""Largest magnitude of each column (s, m, rad, N) before anything is computed."""
 
 _FORMS = {"point": ("t", "x3", "y3", "z3", "pitch"), "joints": ("t", "q1", "q2", "q3", "q4")}
 _TIP = ("fx", "fy", "fz")
@@ -46,30 +70,37 @@ class TrajectoryFile:
     tip_force: np.ndarray | None
 
 
-def load_trajectory(path: str | Path) -> TrajectoryFile:
-    """Read and check a trajectory file; a bad one gets one line naming the file and row."""
+def load_trajectory(path: str | Path, params: Parameters | None = None) -> TrajectoryFile:
+    """Read and check a trajectory file; a bad one gets one line naming the file and row.
+
+    With ``params``, joint angles are checked against its joint limits."""
     path = Path(path)
-    try:
-        with path.open(newline="", encoding="utf-8") as stream:
-            rows = list(csv.reader(stream))
-    except OSError as error:
-        raise ExcavatorError(f"{path}: cannot read trajectory file: {error.strerror}") from None
-    if not rows:
+    text = read_text(path, MAX_FILE_BYTES, "trajectory file", ExcavatorError)
+    require(text.count("\n") * BYTES_PER_ROW, f"{path}: a trajectory of "
+            f"{text.count(chr(10)):,} rows")
+    reader = csv.reader(io.StringIO(text, newline=""))
+    header = [name.strip() for name in next(reader, [])]
+    if not header:
         raise ExcavatorError(f"{path}: empty trajectory file")
-    header = [name.strip() for name in rows[0]]
     form = _form(path, header)
-    data = _numbers(path, rows[1:], len(header))
+    data = _numbers(path, reader, header)
     columns = {name: data[:, i] for i, name in enumerate(header)}
     if len(data) < MIN_SAMPLES:
         raise ExcavatorError(f"{path}: {len(data)} samples: a trajectory needs at least "
                              f"{MIN_SAMPLES}")
     t = columns["t"]
-    if (bad := np.diff(t) <= 0).any():
+    if (bad := np.diff(t) < MIN_STEP).any():
         i = int(np.argmax(bad)) + 1
-        raise ExcavatorError(f"{path}: row {i + 2}: time {t[i]:g} s does not increase "
+        what = "does not increase" if t[i] <= t[i - 1] else f"is less than {MIN_STEP:g} s after"
+        raise ExcavatorError(f"{path}: row {i + 2}: time {t[i]:g} s {what} "
                              f"(previous {t[i - 1]:g} s)")
     tip = np.column_stack([columns[c] for c in _TIP]) if _TIP[0] in columns else None
     values = np.column_stack([columns[c] for c in _FORMS[form][1:]])
+    if form == "joints" and params is not None:
+        try:
+            check_limits(params, values, strict=True)
+        except SampleError as error:
+            raise ExcavatorError(f"{path}: row {error.sample + 2}: {error.reason}") from None
     return TrajectoryFile(path, form, t, values, tip)
 
 
@@ -84,25 +115,34 @@ def _form(path: Path, header: list[str]) -> str:
         if names - tip == set(columns):
             return form
     raise ExcavatorError(f"{path}: header must be t,x3,y3,z3,pitch or t,q1,q2,q3,q4 "
-                         f"(optionally with fx,fy,fz), got {','.join(header)}")
+                         f"(optionally with fx,fy,fz), got {short(','.join(header), False)}")
 
 
-def _numbers(path: Path, rows: list[list[str]], width: int) -> np.ndarray:
-    out = np.empty((len(rows), width))
+def _numbers(path: Path, rows: Iterator[list[str]], header: list[str]) -> np.ndarray:
+    width, limits = len(header), [_RANGES[name] for name in header]
+    values: list[float] = []
     for i, row in enumerate(rows):
         if len(row) != width:
             raise ExcavatorError(f"{path}: row {i + 2}: {len(row)} values, the header has "
                                  f"{width}")
-        for j, text in enumerate(row):
-            try:
-                value = float(text)
-            except ValueError:
-                raise ExcavatorError(f"{path}: row {i + 2}: {text.strip()!r} is not a "
-                                     "number") from None
-            if not math.isfinite(value):
-                raise ExcavatorError(f"{path}: row {i + 2}: {text.strip()} is not finite")
-            out[i, j] = value
-    return out
+        for text, name, limit in zip(row, header, limits, strict=True):
+            values.append(_value(path, i, text, name, limit))
+    return np.array(values, dtype=float).reshape(-1, width)
+
+
+def _value(path: Path, i: int, text: str, name: str, limit: float) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise ExcavatorError(f"{path}: row {i + 2}: {short(text.strip())} is not a "
+                             "number") from None
+    if not math.isfinite(value):
+        raise ExcavatorError(f"{path}: row {i + 2}: {short(text.strip(), False)} is not "
+                             "finite")
+    if abs(value) > limit:
+        raise ExcavatorError(f"{path}: row {i + 2}: {name} = {value:g} is out of range "
+                             f"(at most {limit:g} in magnitude)")
+    return value
 
 
 def trajectory_operation(model: ExcavatorModel, trajectory: TrajectoryFile,
@@ -110,23 +150,43 @@ def trajectory_operation(model: ExcavatorModel, trajectory: TrajectoryFile,
                          tip_force: np.ndarray | None = None) -> Operation:
     """The operation of a trajectory file, at its own sample times. ``tip_force`` (3,), in N
     in frame I, is added to the file's tip-force columns, if any."""
+    (op,) = trajectory_pieces(model, trajectory, method, tip_force, len(trajectory.t))
+    return op
+
+
+def trajectory_pieces(model: ExcavatorModel, trajectory: TrajectoryFile, method: str = "rnea",
+                      tip_force: np.ndarray | None = None,
+                      chunk: int = STREAM_CHUNK) -> Iterator[Operation]:
+    """``trajectory_operation`` in pieces of at most ``chunk`` samples, in time order."""
     from scipy.interpolate import CubicSpline  # only for trajectory files
 
     spline = CubicSpline(trajectory.t, trajectory.values, axis=0)
-    x, xd, xdd = spline(trajectory.t), spline(trajectory.t, 1), spline(trajectory.t, 2)
-    try:
-        if trajectory.form == "joints":
-            q, qd, qdd = x, xd, xdd
-        else:
-            pose = inverse_pose(model.params, x[:, :3], x[:, 3])
-            q = pose.q
-            qd, qdd = pose_rates(model.params, pose, xd[:, :3], xdd[:, :3], xd[:, 3],
-                                 xdd[:, 3])
-        force = _tip(trajectory.tip_force, tip_force)
-        return analyse(model, trajectory.t, q, qd, qdd, method, force)
-    except SampleError as error:
-        raise ExcavatorError(f"{trajectory.path}: row {error.sample + 2}: "
-                             f"{error.reason}") from None
+    force = _tip(trajectory.tip_force, tip_force)
+    for start in range(0, len(trajectory.t), chunk):
+        t = trajectory.t[start:start + chunk]
+        piece = None if force is None or force.ndim == 1 else force[start:start + chunk]
+        try:
+            yield _piece(model, trajectory, spline, t, method,
+                         force if piece is None else piece)
+        except SampleError as error:
+            raise ExcavatorError(f"{trajectory.path}: row {error.sample + start + 2}: "
+                                 f"{error.reason}") from None
+
+
+def _piece(model: ExcavatorModel, trajectory: TrajectoryFile, spline: object, t: np.ndarray,
+           method: str, force: np.ndarray | None) -> Operation:
+    x, xd, xdd = spline(t), spline(t, 1), spline(t, 2)  # type: ignore[operator]
+    if trajectory.form == "joints":
+        q, qd, qdd = x, xd, xdd
+    else:
+        pose = inverse_pose(model.params, x[:, :3], x[:, 3])
+        q = pose.q
+        qd, qdd = pose_rates(model.params, pose, xd[:, :3], xdd[:, :3], xd[:, 3], xdd[:, 3])
+    op = analyse(model, t, q, qd, qdd, method, force)
+    if (bad := ~np.isfinite(op.force).all(axis=1)).any():
+        raise SampleError(int(np.argmax(bad)), "the forces overflow: the rates between "
+                          "these rows are too large")
+    return op
 
 
 def _tip(from_file: np.ndarray | None, extra: np.ndarray | None) -> np.ndarray | None:

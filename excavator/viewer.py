@@ -1,8 +1,9 @@
 """Viewer: meshcat playback of an operation, live in the browser or as a self-contained page.
 
 The scene is computed first, with NumPy, as world transforms of simple solids per frame
-(``build_scene``); meshcat only draws it (``animate``). The world is z-up (REP 103): frame I
-of the paper hangs under it by ``WORLD_FROM_PAPER``.
+(``build_scene``); meshcat only draws it, as a self-contained page (``write_page``) or live
+(``serve``). The world is z-up (REP 103): frame I of the paper hangs under it by
+``WORLD_FROM_PAPER``.
 
 What the scene shows: the four bodies as the URDF's visuals (machine yellow), the payload
 heaped in the bucket, each cylinder as a barrel from its cap pin C_k and a rod to its rod pin
@@ -21,11 +22,13 @@ import html as html_escape
 import os
 import shutil
 import subprocess
+import sys
 import tempfile
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO
 
 import numpy as np
 import pinocchio as pin
@@ -38,9 +41,15 @@ from .operation import Operation
 from .output import write_atomically
 
 __all__ = [
-    "PULL_COLOUR", "PUSH_COLOUR", "Scene", "Solid", "animate", "build_scene", "force_colours",
-    "screenshot", "static_page",
+    "BYTES_PER_FRAME", "PULL_COLOUR", "PUSH_COLOUR", "Scene", "Solid", "build_scene",
+    "force_colours", "screenshot", "serve", "static_page", "write_page",
 ]
+
+BYTES_PER_FRAME = 65536
+"""Memory (bytes) one frame of a playback takes, its recorded commands included: an
+estimate, rounded up (the 301-frame page is 1.7 MB)."""
+MAX_SPEED = 1e3
+"""Fastest playback, as a multiple of real time."""
 
 PUSH_COLOUR = np.array([0.86, 0.08, 0.06])
 """Barrel colour at a cylinder's peak push."""
@@ -240,28 +249,57 @@ function _bytes(b64) {{ return Uint8Array.from(atob(b64), c => c.charCodeAt(0));
 """
 
 
-def animate(model: ExcavatorModel, op: Operation, html: str | Path | None = None,
-            speed: float = 1.0, title: str = "excavator: move operation") -> Any:
-    """Play ``op`` in meshcat, looping; or, with ``html``, write a self-contained page.
-
-    The page (written atomically) plays once from load with meshcat's play, pause and scrub
-    controls. Without ``html`` a meshcat server starts on 127.0.0.1 and the looping
-    ``meshcat.Visualizer`` is returned (its ``url()`` is the page); nothing is printed.
-    """
-    if not (np.isfinite(speed) and speed > 0):
-        raise ExcavatorError(f"speed must be a positive number, got {speed}")
-    scene = build_scene(model, op)
+def write_page(model: ExcavatorModel, op: Operation, target: str | Path | TextIO,
+               speed: float = 1.0, title: str = "excavator: move operation") -> None:
+    """Write a self-contained page that plays ``op`` once from load, with meshcat's play,
+    pause and scrub controls, to ``target``: a path (written atomically) or a text stream."""
+    scene = _scene(model, op, speed)
     import meshcat
 
-    if html is None:
-        with open(os.devnull, "w") as quiet, contextlib.redirect_stdout(quiet):
-            vis = meshcat.Visualizer()  # it prints its URL on stdout: the caller says it
-        _draw(vis, scene, speed, repetitions=1_000_000)
-        return vis
     recorder = _Recorder()
     _draw(meshcat.Visualizer(window=recorder), scene, speed, repetitions=1)
-    write_atomically(Path(html), static_page(recorder.commands, title))
-    return Path(html)
+    page = static_page(recorder.commands, title)
+    if isinstance(target, (str, Path)):
+        write_atomically(Path(target), page)
+    else:
+        target.write(page)
+
+
+@contextlib.contextmanager
+def serve(model: ExcavatorModel, op: Operation, speed: float = 1.0) -> Iterator[Any]:
+    """Play ``op`` in a live meshcat viewer, looping, for the duration of the ``with`` block.
+
+    The server (``excavator.server``) binds 127.0.0.1 only and stops when the block ends, or
+    when this process dies by any signal. Yields the ``meshcat.Visualizer``, whose ``url()``
+    is the page; nothing is printed."""
+    scene = _scene(model, op, speed)
+    import meshcat
+
+    server = subprocess.Popen([sys.executable, "-m", "excavator.server"],
+                              stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                              stderr=subprocess.DEVNULL)
+    try:
+        assert server.stdout is not None
+        urls = dict(server.stdout.readline().decode().strip().split("=", 1) for _ in range(2))
+        if "zmq_url" not in urls:
+            raise ExcavatorError("the viewer's server did not start")
+        with open(os.devnull, "w") as quiet, contextlib.redirect_stdout(quiet):
+            vis = meshcat.Visualizer(zmq_url=urls["zmq_url"])  # it prints its URL on stdout
+        _draw(vis, scene, speed, repetitions=1_000_000)
+        yield vis
+    finally:
+        server.terminate()
+        try:
+            server.wait(timeout=5)
+        except subprocess.TimeoutExpired:
+            server.kill()
+            server.wait()
+
+
+def _scene(model: ExcavatorModel, op: Operation, speed: float) -> Scene:
+    if not (np.isfinite(speed) and 0 < speed <= MAX_SPEED):
+        raise ExcavatorError(f"speed must be a positive number up to {MAX_SPEED:g}, got {speed}")
+    return build_scene(model, op)
 
 
 def chromium() -> str | None:

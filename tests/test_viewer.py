@@ -26,7 +26,7 @@ def scene(loaded, move):
 @pytest.fixture(scope="module")
 def page(loaded, move, tmp_path_factory):
     path = tmp_path_factory.mktemp("page") / "move.html"
-    viewer.animate(loaded, move, html=path)
+    viewer.write_page(loaded, move, path)
     return path
 
 
@@ -106,7 +106,7 @@ def test_page_is_self_contained(page):
 
 def test_page_write_is_atomic(loaded, move, tmp_path):
     with pytest.raises(OSError):
-        viewer.animate(loaded, move, html=tmp_path / "absent" / "page.html")
+        viewer.write_page(loaded, move, tmp_path / "absent" / "page.html")
     assert list(tmp_path.iterdir()) == []
 
 
@@ -149,4 +149,4 @@ def test_live_viewer_listens_on_loopback_and_prints_url_on_stderr():
     finally:
         proc.send_signal(signal.SIGINT)
         out, _ = proc.communicate(timeout=30)
-    assert proc.returncode == 0 and out == ""
+    assert proc.returncode == 130 and out == ""  # Ctrl-C: 130, by the exit-status contract

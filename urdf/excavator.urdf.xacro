@@ -2,7 +2,7 @@
 <!--
   The manipulator of the paper's mini hydraulic excavator: base (swing bracket), boom, stick
   and bucket on four revolute joints, the payload as a point mass at the bucket's centre of
-  mass. Every number comes from the parameter file (arg `params`, default beside this file).
+  mass. Every number comes from the parameter file, as params.yaml beside a copy of this file.
 
   Frames are the paper's: `inertial` is frame I, y up (g = [0, -g, 0], eq. 16), hung under a
   z-up `world` (REP 103) by +90 deg about x. Swing turns about y1; boom, stick, bucket about
@@ -10,9 +10,10 @@
   Frames point_0..point_4 are the paper's points (point_4: the bucket tooth tip).
 -->
 <robot name="mini_excavator" xmlns:xacro="http://www.ros.org/wiki/xacro">
-  <xacro:arg name="params" default="mini_excavator.yaml"/>
   <xacro:arg name="payload_mass" default="0"/>
-  <xacro:property name="p" value="${xacro.load_yaml('$(arg params)')}"/>
+  <!-- The package writes the parameter file's checked numbers beside a copy of this file as
+       params.yaml: no user text ever reaches an expression (SECURITY.md). -->
+  <xacro:property name="p" value="${xacro.load_yaml('params.yaml')}"/>
   <xacro:property name="payload_mass" value="${float('$(arg payload_mass)')}"/>
   <xacro:property name="chain" value="${p['chain']}"/>
   <xacro:property name="links" value="${p['links']}"/>
