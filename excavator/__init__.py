@@ -13,54 +13,49 @@ cylinder-length Jacobians, the bucket's six-bar linkage included.
 >>> excavator.viewer.write_page(model, op, "move.html")  # doctest: +SKIP
 """
 
-from .capacity import Envelope, LiftChart, envelope, lift_chart
-from .circuit import Duty, Feasibility, areas, duty, feasibility
-from .description import urdf_text
-from .digging import DiggingForces, digging_forces
-from .dynamics import METHODS, coriolis_matrix, gravity_torques, inverse_dynamics, mass_matrix
-from .errors import ExcavatorError, ParameterError, ReachError, SingularPoseError
-from .hydraulics import CYLINDERS, cylinder_forces, cylinder_lengths, extension_rates, pin_points
-from .kinematics import (
-    MOVE_PERIOD,
-    PathSamples,
-    inverse_kinematics,
-    joint_rates,
-    link_poses,
-    move_path,
-    point3_jacobian,
-    point_positions,
-    reachable,
-    tip_force_torques,
-    tip_jacobian,
-)
-from .model import ExcavatorModel, load_model, payload_mass
-from .operation import Operation, analyse, move_operation
-from .parameters import Parameters, default_parameter_file, load_parameters
-from .payload import BucketLoad, bucket_load
-from .simulation import ComputedTorque, Simulation, move_reference, simulate
-from .trajectory import TrajectoryFile, load_trajectory, trajectory_operation
+_LAZY = {name: module for module, names in {
+    "capacity": "Envelope LiftChart envelope lift_chart",
+    "circuit": "Duty Feasibility areas duty feasibility",
+    "description": "urdf_text",
+    "digging": "DiggingForces digging_forces",
+    "dynamics": "METHODS coriolis_matrix gravity_torques inverse_dynamics mass_matrix",
+    "errors": (
+        "ExcavatorError OutputError ParameterError ReachError SampleError "
+        "SingularPoseError"),
+    "hydraulics": "CYLINDERS cylinder_forces cylinder_lengths extension_rates pin_points",
+    "kinematics": (
+        "MOVE_PERIOD PathSamples inverse_kinematics joint_rates link_poses move_path "
+        "point3_jacobian point_positions reachable tip_force_torques tip_jacobian"),
+    "model": "ExcavatorModel load_model payload_mass",
+    "operation": "Operation analyse move_operation",
+    "parameters": "Parameters default_parameter_file load_parameters",
+    "payload": "BucketLoad bucket_load",
+    "simulation": "ComputedTorque Simulation move_reference simulate",
+    "trajectory": "TrajectoryFile load_trajectory trajectory_operation",
+}.items() for name in names.split()}
+"""Public name -> its module: each module is imported on first use, so that ``import excavator``
+(and the command line) stays light."""
 
-__all__ = [
-    "CYLINDERS", "METHODS", "MOVE_PERIOD", "BucketLoad", "ComputedTorque", "DiggingForces",
-    "Duty", "Envelope", "ExcavatorError", "ExcavatorModel", "Feasibility", "LiftChart",
-    "Operation", "ParameterError", "Parameters", "PathSamples", "ReachError", "Simulation",
-    "SingularPoseError", "TrajectoryFile", "analyse", "areas", "bucket_load", "coriolis_matrix",
-    "cylinder_forces", "cylinder_lengths", "default_parameter_file", "digging_forces", "duty",
-    "envelope", "extension_rates", "feasibility", "gravity_torques", "inverse_dynamics",
-    "inverse_kinematics", "joint_rates", "lift_chart", "link_poses", "load_model",
-    "load_parameters", "load_trajectory", "mass_matrix", "move_operation", "move_path",
-    "move_reference", "payload_mass", "pin_points", "point3_jacobian", "point_positions",
-    "reachable", "simulate", "tip_force_torques", "tip_jacobian", "trajectory_operation",
-    "urdf_text",
-]
+__all__ = sorted(_LAZY)
 
 __version__ = "0.1.0"
+_MODULES = ("viewer", "kinematics", "hydraulics", "dynamics", "formulations", "simulation",
+            "capacity", "circuit", "digging", "operation", "parameters", "payload", "tables",
+            "trajectory", "model", "errors", "output", "budget", "plots")
 
 
-def __getattr__(name: str):
-    """``excavator.viewer`` on first use: it is the only module that draws (meshcat)."""
-    if name == "viewer":
-        import importlib
+def __getattr__(name: str) -> object:
+    """A public name, or a module such as ``excavator.viewer``, imported on first use."""
+    import importlib
 
-        return importlib.import_module(".viewer", __name__)
+    if name in _LAZY:
+        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    if name in _MODULES:
+        return importlib.import_module(f".{name}", __name__)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted([*__all__, *_MODULES])

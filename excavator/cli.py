@@ -24,8 +24,6 @@ from contextlib import contextmanager
 from pathlib import Path
 from types import FrameType
 
-from .dynamics import METHODS
-
 __all__ = ["main"]
 
 EXIT_BAD_INPUT = 2
@@ -164,6 +162,8 @@ def _forces(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--strict", action="store_true",
                         help="exit 1 if a cylinder leaves its stroke, exceeds relief pressure "
                         "or nears toggle (the table is written all the same)")
+    from .dynamics import METHODS  # imports Pinocchio: inside main's handlers
+
     parser.add_argument("--method", choices=METHODS, default="rnea",
                         help="inverse dynamics: Pinocchio's RNEA, or the paper's Lagrange, "
                         "Gibbs-Appell/Kane or virtual work (default: rnea)")

@@ -16,8 +16,8 @@ from .errors import ExcavatorError
 from .model import ExcavatorModel
 
 __all__ = [
-    "METHODS", "coriolis_matrix", "formulation_chain", "gravity_torques", "inverse_dynamics",
-    "mass_matrix",
+    "METHODS", "STATES_PER_THREAD", "coriolis_matrix", "formulation_chain", "gravity_torques",
+    "inverse_dynamics", "mass_matrix", "threads_for",
 ]
 
 
@@ -27,6 +27,14 @@ def _batch(x: np.ndarray) -> np.ndarray:
 
 METHODS = ("rnea", "lagrange", "kane", "virtual-work")
 """Inverse-dynamics methods: Pinocchio's RNEA, and the paper's three formulations."""
+STATES_PER_THREAD = 4096
+"""Fewest states worth another of Pinocchio's threads: below it, spawning and the spinning
+of idle OpenMP threads cost more than they save (a single state takes ``pin.rnea``)."""
+
+
+def threads_for(model: ExcavatorModel, states: int) -> int:
+    """Threads for a batch of ``states``: one per STATES_PER_THREAD, at most the model's."""
+    return max(1, min(model.threads, states // STATES_PER_THREAD))
 
 
 def inverse_dynamics(model: ExcavatorModel, q: np.ndarray, qd: np.ndarray,
@@ -41,7 +49,9 @@ def inverse_dynamics(model: ExcavatorModel, q: np.ndarray, qd: np.ndarray,
     q, qd, qdd = _batch(q), _batch(qd), _batch(qdd)
     if method != "rnea":
         return _formulation(model, method, q, qd, qdd)
-    tau = pin.rneaInParallel(model.threads, model.pool, np.asfortranarray(q.T),
+    if len(q) == 1:
+        return pin.rnea(model.model, model.data, q[0], qd[0], qdd[0])[None].copy()
+    tau = pin.rneaInParallel(threads_for(model, len(q)), model.pool, np.asfortranarray(q.T),
                              np.asfortranarray(qd.T), np.asfortranarray(qdd.T))
     return tau.reshape(model.model.nv, -1).T  # (N, 4) even for N = 1, a view: no copy
 
