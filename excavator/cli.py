@@ -19,6 +19,7 @@ import os
 import signal
 import sys
 import traceback
+import warnings
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
@@ -326,7 +327,9 @@ def _run(argv: Sequence[str] | None) -> int:
 
     set_budget(args.memory_budget)
     try:
-        with Outputs(f"excavator {args.command}") as outputs:
+        with warnings.catch_warnings(), Outputs(f"excavator {args.command}") as outputs:
+            # NumPy's overflow warnings would add lines: results are checked to be finite.
+            warnings.simplefilter("ignore", RuntimeWarning)
             failures = COMMANDS[args.command](args, outputs)
     finally:
         set_budget(None)

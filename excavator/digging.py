@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .budget import require
 from .circuit import areas
 from .hydraulics import cylinder_lengths
 from .parameters import JOINT_NAMES, Parameters
@@ -65,8 +66,15 @@ def _sweep(params: Parameters, joint: int, samples: int, others: np.ndarray) -> 
     return q
 
 
+BYTES_PER_SAMPLE = 2048
+"""Memory (bytes) one angle of the two curves takes at its peak: an estimate, rounded up."""
+
+
 def digging_forces(params: Parameters, samples: int = 181) -> DiggingForces:
-    """Bucket breakout over the bucket's range and arm tear-out over the stick's, at relief."""
+    """Bucket breakout over the bucket's range and arm tear-out over the stick's, at relief.
+
+    ``samples`` angles per curve, checked against the memory budget first."""
+    require(samples * BYTES_PER_SAMPLE, f"digging-force curves of {samples} angles")
     cap, _ = areas(params)
     at_relief = params.relief_pressure * cap
     l23, l34 = params.chain["l_23"], params.chain["l_34"]

@@ -51,6 +51,9 @@ RANGES = {_LENGTH: 100.0, _ANGLE: 360.0, _LIMITS: 360.0, _MASS: 1e6, _DIAMETER: 
 """Largest magnitude of a value of each kind, in the file's units: lengths 100 m, angles
 360 deg, masses 10^6 kg, diameters 10^5 mm (100 m), pressures 10^4 MPa, inertia entries
 10^10 kg m^2 (10^6 kg at 100 m), and any other positive quantity 10^6 in its unit."""
+SMALLEST = {_LENGTH: 1e-6, _MASS: 1e-6, _DIAMETER: 1e-3, _PRESSURE: 1e-6, _POSITIVE: 1e-9}
+"""Smallest positive value of each kind, in the file's units (1 um, 1 mg, 1 Pa, ...): below
+them, areas and ratios underflow and a result would not be finite."""
 _LEAF_KEYS = {"value", "unit", "symbol"}
 _LEAF_OPTIONAL = {"assumption", "note"}
 
@@ -283,9 +286,14 @@ def _number(raw: Any, where: str, kind: str) -> float:
     if not math.isfinite(raw):
         raise ParameterError(f"{where}: must be finite, got {raw}")
     if abs(raw) > RANGES[kind]:
-        raise ParameterError(f"{where}: {raw:g} is out of range: at most {RANGES[kind]:g} "
-                             f"{_UNITS.get(kind, 'in its unit')} in magnitude")
+        raise ParameterError(f"{where}: {raw:g} is out of range: its magnitude is at most "
+                             f"{RANGES[kind]:g}{_unit(kind)}")
     return float(raw)
+
+
+def _unit(kind: str) -> str:
+    unit = _UNITS.get(kind, "1")
+    return "" if unit == "1" else f" {unit}"
 
 
 def _vector(raw: Any, size: int, where: str, kind: str) -> list[float]:
@@ -311,6 +319,9 @@ def _convert(kind: str, raw: Any, where: str) -> Any:
         return int(value)
     if value <= 0:
         raise ParameterError(f"{where}: must be positive, got {raw}")
+    if value < SMALLEST[kind]:
+        raise ParameterError(f"{where}: {value:g} is out of range: it is at least "
+                             f"{SMALLEST[kind]:g}{_unit(kind)}")
     return value * _SCALE.get(kind, 1.0)
 
 

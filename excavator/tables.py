@@ -23,6 +23,7 @@ from typing import TextIO
 import numpy as np
 
 from .circuit import Duty, Feasibility, Violation, duty, feasibility
+from .errors import ExcavatorError
 from .hydraulics import CYLINDERS
 from .operation import Operation
 from .parameters import Parameters
@@ -64,9 +65,20 @@ class Report:
 
 def _matrix(report: Report) -> np.ndarray:
     op, load, flags = report.op, report.duty, report.feasibility
-    return np.column_stack([op.t, *(getattr(op, name) for name in _QUANTITIES),
-                            *(getattr(load, name) for name in _CIRCUIT),
-                            *(getattr(flags, name) for name in _FLAGS)])
+    return _finite(np.column_stack([op.t, *(getattr(op, name) for name in _QUANTITIES),
+                                    *(getattr(load, name) for name in _CIRCUIT),
+                                    *(getattr(flags, name) for name in _FLAGS)]), COLUMNS)
+
+
+def _finite(matrix: np.ndarray, columns: tuple[str, ...]) -> np.ndarray:
+    """``matrix``, or ExcavatorError naming the first sample (by its time) and column that
+    is not finite: an overflow of the inputs, never written as NaN or Infinity."""
+    bad = ~np.isfinite(matrix)
+    if bad.any():
+        i, j = map(int, np.argwhere(bad)[0])
+        raise ExcavatorError(f"{columns[j]} at t = {matrix[i, 0]:g} s is not finite: the "
+                             "inputs overflow the arithmetic")
+    return matrix
 
 
 def peak_forces(op: Operation) -> list[dict[str, float | str | None]]:
@@ -311,13 +323,15 @@ def write_report(stream: TextIO, params: Parameters, pieces: Iterable[Operation]
         body = _Aligned(_HEADER)
     for op in pieces:
         report = Report.of(params, op)
+        matrix = _matrix(report)
         totals.add(report)
         if isinstance(body, _Json):
-            body.rows(_matrix(report))
+            body.rows(matrix)
         elif body is None:
-            stream.writelines(_csv_rows(_matrix(report)))
+            stream.writelines(_csv_rows(matrix))
         else:
             body.add(_human_rows(report))
+        del op, report, matrix  # free this piece before the next is computed
     if isinstance(body, _Json):
         body.close()
     elif isinstance(body, _Aligned):
@@ -338,7 +352,8 @@ def _write_summary(stream: TextIO, totals: Totals, markdown: bool) -> None:
 
 
 def _simulation_matrix(sim: Simulation) -> np.ndarray:
-    return np.column_stack([sim.t, sim.q, sim.qd, sim.force, sim.error])
+    return _finite(np.column_stack([sim.t, sim.q, sim.qd, sim.force, sim.error]),
+                   SIMULATION_COLUMNS)
 
 
 _SIMULATION_HEADER = ["t [s]", *(f"{c} θ [deg]" for c in CYLINDERS),
@@ -386,15 +401,17 @@ def write_simulation(stream: TextIO, pieces: Iterable[Simulation], fmt: str, dt:
         body = _Aligned(_SIMULATION_HEADER)
     for sim in pieces:
         first = totals.samples
+        matrix = _simulation_matrix(sim)
         totals.add(sim)
         if isinstance(body, _Json):
-            body.rows(_simulation_matrix(sim))
+            body.rows(matrix)
         elif body is None:
-            stream.writelines(_csv_rows(_simulation_matrix(sim)))
+            stream.writelines(_csv_rows(matrix))
         else:
             body.add([[f"{sim.t[i]:.3f}", *(f"{np.degrees(x):.3f}" for x in sim.q[i]),
                        *(f"{f / 1e3:.3f}" for f in sim.force[i]), f"{1e3 * sim.error[i]:.4f}"]
                       for i in range((-first) % every, len(sim.t), every)])
+        del sim, matrix  # free this piece before the next is computed
     if isinstance(body, _Json):
         body.close()
     elif isinstance(body, _Aligned):
