@@ -43,7 +43,8 @@ class _Entry:
         self.stream: IO[Any] = raw if binary else io.TextIOWrapper(
             raw, encoding="utf-8", newline="", write_through=False)
 
-    def finish_writing(self) -> None:
+    def prepare(self) -> None:
+        """Flush what was written, so that ``commit`` has as little left as possible to fail."""
         try:
             self.stream.flush()
         except OSError as error:
@@ -95,10 +96,15 @@ class _Atomic(_Entry):
         self.target = target
         super().__init__(shown, binary, _NamedBuffer(fd, shown))
 
-    def commit(self) -> None:
-        self.finish_writing()
+    def prepare(self) -> None:
+        super().prepare()
         try:
             os.fsync(self.raw.fileno())
+        except OSError as error:
+            raise _named(self.shown, error) from None
+
+    def commit(self) -> None:
+        try:
             self.raw.raw.close()
             os.replace(self.tmp, self.target)
         except OSError as error:
@@ -120,7 +126,6 @@ class _Direct(_Entry):
                          tempfile.SpooledTemporaryFile(max_size=SPOOL_IN_MEMORY))  # noqa: SIM115
 
     def commit(self) -> None:
-        self.finish_writing()
         self.raw.seek(0)
         try:
             if self.target is None:
@@ -139,8 +144,10 @@ class _Direct(_Entry):
 
 
 class Outputs:
-    """The outputs of one run, committed in the order opened when the ``with`` block ends
-    without an exception, and all discarded when it ends with one (signals included)."""
+    """The outputs of one run, committed when the ``with`` block ends without an exception,
+    and all discarded when it ends with one (signals included). All are flushed (and files
+    synced) first; then files are renamed into place, and devices and stdout, which cannot
+    be taken back, are written last."""
 
     def __init__(self, name: str = "excavator") -> None:
         self.name = name
@@ -170,6 +177,14 @@ class Outputs:
             for entry in entries:
                 entry.discard()
             return
+        entries.sort(key=lambda entry: isinstance(entry, _Direct))  # stable: files first
+        try:
+            for entry in entries:
+                entry.prepare()
+        except BaseException:
+            for entry in entries:
+                entry.discard()
+            raise
         for done, entry in enumerate(entries):
             try:
                 entry.commit()

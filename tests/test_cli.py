@@ -200,3 +200,24 @@ def test_bench_reports_every_row_against_its_baseline(capsys):
     assert any(n.startswith("move_operation") for n in names)
     assert "excavator forces, whole process" in names
     assert all(float(r[5]) > 0 for r in rows)
+
+
+def test_a_bug_of_ours_exits_70_with_a_traceback_and_bad_input_still_exits_2(
+        capsys, monkeypatch, tmp_path):
+    from excavator import commands
+
+    def broken(args, outputs):
+        outputs.open(args.output).write("half a table\n")
+        raise ZeroDivisionError("a deliberate internal error")
+
+    monkeypatch.setitem(commands.COMMANDS, "payload", broken)
+    target = tmp_path / "out.txt"
+    assert main(["payload", "--output", str(target)]) == 70
+    out, err = capsys.readouterr()
+    first, *rest = err.splitlines()
+    assert out == "" and "bug" in first and "Traceback" in err and rest
+    assert "ZeroDivisionError: a deliberate internal error" in err
+    assert not target.exists()  # a failed run writes nothing, bug or not
+    assert main(["forces", "--samples", "1"]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1 and "Traceback" not in err
