@@ -17,7 +17,7 @@ import json
 import tempfile
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, partial
 from typing import TextIO
 
 import numpy as np
@@ -304,51 +304,71 @@ def _feasibility_text(violations: list[Violation]) -> str:
     return "Infeasible:\n" + "\n".join(f"- {v.describe()}" for v in violations)
 
 
+class _Writer:
+    """One output in one format, written piece by piece: CSV and JSON rows as they come; a
+    table (spooled, for its column widths) or Markdown, ended by a summary."""
+
+    def __init__(self, stream: TextIO, fmt: str, columns: tuple[str, ...], header: list[str],
+                 title: str) -> None:
+        self.stream, self.fmt, self.title = stream, fmt, title
+        self.body: _Aligned | _Markdown | _Json | None = None
+        if fmt == "csv":
+            stream.write(_csv_header(columns))
+        elif fmt == "json":
+            self.body = _Json(stream, columns)
+        elif fmt == "markdown":
+            stream.write(f"## {title}\n\n")
+            self.body = _Markdown(stream, header)
+        else:
+            self.body = _Aligned(header)
+
+    @property
+    def human(self) -> bool:
+        return isinstance(self.body, (_Aligned, _Markdown))
+
+    def add(self, matrix: np.ndarray, rows: Callable[[], list[list[str]]]) -> None:
+        """A piece: its ``matrix`` for CSV and JSON, its human ``rows`` (made only if needed)."""
+        if isinstance(self.body, _Json):
+            self.body.rows(matrix)
+        elif self.body is None:
+            self.stream.writelines(_csv_rows(matrix))
+        else:
+            self.body.add(rows())
+
+    def close(self, summary: Callable[[], str]) -> None:
+        """End the output; a human format ends with ``summary()``."""
+        if isinstance(self.body, _Json):
+            self.body.close()
+        elif isinstance(self.body, _Aligned):
+            self.stream.write(f"{self.title}\n\n")
+            self.body.write(self.stream)
+        if self.human:
+            self.stream.write(summary())
+
+
 def write_report(stream: TextIO, params: Parameters, pieces: Iterable[Operation], fmt: str,
                  title: str = "") -> Totals:
     """Write the operation given as ``pieces`` (in time order) to ``stream`` in ``fmt``:
     table, csv, json or markdown. Each piece is reported and written before the next is
     computed, so memory does not grow with the number of samples. Returns the totals, whose
     ``violations`` a caller may check (``--strict``)."""
-    totals, markdown = Totals(), fmt == "markdown"
-    body: _Aligned | _Markdown | _Json | None = None
-    if fmt == "csv":
-        stream.write(_csv_header(COLUMNS))
-    elif fmt == "json":
-        body = _Json(stream, COLUMNS)
-    elif markdown:
-        stream.write(f"## {title}\n\n")
-        body = _Markdown(stream, _HEADER)
-    else:
-        body = _Aligned(_HEADER)
+    totals, writer = Totals(), _Writer(stream, fmt, COLUMNS, _HEADER, title)
     for op in pieces:
         report = Report.of(params, op)
-        matrix = _matrix(report)
+        writer.add(_matrix(report), partial(_human_rows, report))
         totals.add(report)
-        if isinstance(body, _Json):
-            body.rows(matrix)
-        elif body is None:
-            stream.writelines(_csv_rows(matrix))
-        else:
-            body.add(_human_rows(report))
-        del op, report, matrix  # free this piece before the next is computed
-    if isinstance(body, _Json):
-        body.close()
-    elif isinstance(body, _Aligned):
-        stream.write(f"{title}\n\n")
-        body.write(stream)
-    if body is not None and not isinstance(body, _Json):
-        _write_summary(stream, totals, markdown)
+        del op, report  # free this piece before the next is computed
+    writer.close(partial(_summary, totals, fmt == "markdown"))
     return totals
 
 
-def _write_summary(stream: TextIO, totals: Totals, markdown: bool) -> None:
+def _summary(totals: Totals, markdown: bool) -> str:
     summary = ("Peaks and energies (push > 0 extends the cylinder, pull < 0 retracts it; "
                "p and Q on the working side)")
     sub = "### " if markdown else ""
-    stream.write(f"\n{sub}{summary}\n\n"
-                 f"{_table(_SUMMARY_HEADER, _summary_rows(totals), markdown)}\n\n"
-                 f"{_feasibility_text(totals.violations)}\n")
+    return (f"\n{sub}{summary}\n\n"
+            f"{_table(_SUMMARY_HEADER, _summary_rows(totals), markdown)}\n\n"
+            f"{_feasibility_text(totals.violations)}\n")
 
 
 def _simulation_matrix(sim: Simulation) -> np.ndarray:
@@ -358,6 +378,12 @@ def _simulation_matrix(sim: Simulation) -> np.ndarray:
 
 _SIMULATION_HEADER = ["t [s]", *(f"{c} θ [deg]" for c in CYLINDERS),
                       *(f"{c} F [kN]" for c in CYLINDERS), "error [mm]"]
+
+
+def _simulation_rows(sim: Simulation, first: int, every: int) -> list[list[str]]:
+    return [[f"{sim.t[i]:.3f}", *(f"{np.degrees(x):.3f}" for x in sim.q[i]),
+             *(f"{f / 1e3:.3f}" for f in sim.force[i]), f"{1e3 * sim.error[i]:.4f}"]
+            for i in range(first, len(sim.t), every)]
 
 
 @dataclass
@@ -387,36 +413,13 @@ def write_simulation(stream: TextIO, pieces: Iterable[Simulation], fmt: str, dt:
     """Write a simulation given as ``pieces`` (in time order): CSV or JSON with
     SIMULATION_COLUMNS (s, rad, rad/s, N, m), or a table of every 50 ms with degrees, kN and
     mm, then ``summary(totals)``. Memory does not grow with the number of steps."""
-    totals = SimulationTotals()
+    totals, writer = SimulationTotals(), _Writer(stream, fmt, SIMULATION_COLUMNS,
+                                                 _SIMULATION_HEADER, title)
     every = max(1, round(0.05 / dt))
-    body: _Aligned | _Markdown | _Json | None = None
-    if fmt == "csv":
-        stream.write(_csv_header(SIMULATION_COLUMNS))
-    elif fmt == "json":
-        body = _Json(stream, SIMULATION_COLUMNS)
-    elif fmt == "markdown":
-        stream.write(f"## {title}\n\n")
-        body = _Markdown(stream, _SIMULATION_HEADER)
-    else:
-        body = _Aligned(_SIMULATION_HEADER)
     for sim in pieces:
-        first = totals.samples
-        matrix = _simulation_matrix(sim)
+        writer.add(_simulation_matrix(sim), partial(_simulation_rows, sim,
+                                                    (-totals.samples) % every, every))
         totals.add(sim)
-        if isinstance(body, _Json):
-            body.rows(matrix)
-        elif body is None:
-            stream.writelines(_csv_rows(matrix))
-        else:
-            body.add([[f"{sim.t[i]:.3f}", *(f"{np.degrees(x):.3f}" for x in sim.q[i]),
-                       *(f"{f / 1e3:.3f}" for f in sim.force[i]), f"{1e3 * sim.error[i]:.4f}"]
-                      for i in range((-first) % every, len(sim.t), every)])
-        del sim, matrix  # free this piece before the next is computed
-    if isinstance(body, _Json):
-        body.close()
-    elif isinstance(body, _Aligned):
-        stream.write(f"{title}\n\n")
-        body.write(stream)
-    if body is not None and not isinstance(body, _Json):
-        stream.write(f"\n{summary(totals) if summary else ''}\n")
+        del sim  # free this piece before the next is computed
+    writer.close(lambda: f"\n{summary(totals) if summary else ''}\n")
     return totals
