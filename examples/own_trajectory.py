@@ -16,11 +16,12 @@ q = np.column_stack([0 * t, 0.5 + 0.3 * np.sin(w * t), -1.8 + 0 * t, -2.0 - 0.4 
 qd = np.column_stack([0 * t, 0.3 * w * np.cos(w * t), 0 * t, -0.4 * w * np.cos(w * t)])
 qdd = np.column_stack([0 * t, -0.3 * w**2 * np.sin(w * t), 0 * t, 0.4 * w**2 * np.sin(w * t)])
 
-tau = excavator.inverse_dynamics(model, q, qd, qdd)
-length, dl_dq = excavator.cylinder_lengths(model.params, q)
-force = excavator.cylinder_forces(tau, dl_dq)
-rate = excavator.extension_rates(dl_dq, qd)
+tau = excavator.dynamics.inverse_dynamics(model, q, qd, qdd)
+length, dl_dq = excavator.hydraulics.cylinder_lengths(model.params, q)
+force = excavator.hydraulics.cylinder_forces(tau, dl_dq)
+rate = excavator.hydraulics.extension_rates(dl_dq, qd)
 stroke, push = np.ptp(length[:, 1]), force[:, 1].max() / 1e3
 power = (force[:, 1] * rate[:, 1]).max() / 1e3
-print(f"boom cylinder: stroke used {stroke:.3f} m, peak push {push:.2f} kN, "
-      f"peak power {power:.2f} kW")
+print(
+    f"boom cylinder: stroke used {stroke:.3f} m, peak push {push:.2f} kN, peak power {power:.2f} kW"
+)

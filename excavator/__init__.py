@@ -5,6 +5,11 @@ excavator in load condition*: a URDF built from one parameter file, inverse dyna
 Pinocchio's RNEA and CRBA, and the hydraulic cylinder forces of eq. 19 through analytic
 cylinder-length Jacobians, the bucket's six-bar linkage included.
 
+The entry points a user starts from are here; the rest is in the layers, from the bottom:
+``machine``, ``kinematics``, ``hydraulics``, ``dynamics``, ``analysis``, ``io``, ``viewer``
+and ``cli``. Each name is imported on first use, so that ``import excavator`` (and the
+command line) stays light.
+
 >>> import excavator
 >>> model = excavator.load_model()              # the paper's machine, SAE J296 load
 >>> op = excavator.move_operation(model)         # eq. 33, 301 samples over 3 s
@@ -13,49 +18,103 @@ cylinder-length Jacobians, the bucket's six-bar linkage included.
 >>> excavator.viewer.write_page(model, op, "move.html")  # doctest: +SKIP
 """
 
-_LAZY = {name: module for module, names in {
-    "capacity": "Envelope LiftChart envelope lift_chart",
-    "circuit": "Duty Feasibility areas duty feasibility",
-    "description": "urdf_text",
-    "digging": "DiggingForces digging_forces",
-    "dynamics": "METHODS coriolis_matrix gravity_torques inverse_dynamics mass_matrix",
-    "errors": (
-        "ExcavatorError OutputError ParameterError ReachError SampleError "
-        "SingularPoseError"),
-    "hydraulics": "CYLINDERS cylinder_forces cylinder_lengths extension_rates pin_points",
-    "kinematics": (
-        "MOVE_PERIOD PathSamples inverse_kinematics joint_rates link_poses move_path "
-        "point3_jacobian point_positions reachable tip_force_torques tip_jacobian"),
-    "model": "ExcavatorModel load_model payload_mass",
-    "operation": "Operation analyse move_operation",
-    "parameters": "Parameters default_parameter_file load_parameters",
-    "payload": "BucketLoad bucket_load",
-    "simulation": "ComputedTorque Simulation move_reference simulate",
-    "trajectory": "TrajectoryFile load_trajectory trajectory_operation",
-}.items() for name in names.split()}
-"""Public name -> its module: each module is imported on first use, so that ``import excavator``
-(and the command line) stays light."""
+from __future__ import annotations
 
-__all__ = sorted(_LAZY)
+import importlib
+from typing import TYPE_CHECKING
 
-__version__ = "0.1.0"
-_MODULES = ("viewer", "kinematics", "hydraulics", "dynamics", "formulations", "simulation",
-            "capacity", "circuit", "digging", "operation", "parameters", "payload", "tables",
-            "trajectory", "model", "errors", "output", "budget", "plots")
+__version__ = "0.2.0"
+
+_LAZY = {
+    name: module
+    for module, names in {
+        "machine.parameters": "Parameters default_parameter_file load_parameters",
+        "machine.payload": "BucketLoad bucket_load",
+        "dynamics.model": "ExcavatorModel load_model",
+        "analysis.operation": "Operation analyse move_operation",
+        "analysis.trajectory": "load_trajectory trajectory_operation",
+        "analysis.simulation": "Simulation simulate",
+        "analysis.digging": "DiggingForces digging_forces",
+        "analysis.lift_chart": "LiftChart lift_chart",
+        "analysis.envelope": "Envelope envelope",
+        "errors": (
+            "ExcavatorError OutputError ParameterError ReachError SampleError SingularPoseError"
+        ),
+    }.items()
+    for name in names.split()
+}
+"""Public name -> the module that defines it."""
+_LAYERS = (
+    "machine",
+    "kinematics",
+    "hydraulics",
+    "dynamics",
+    "analysis",
+    "io",
+    "viewer",
+    "cli",
+    "errors",
+)
+
+__all__ = [
+    "BucketLoad",
+    "DiggingForces",
+    "Envelope",
+    "ExcavatorError",
+    "ExcavatorModel",
+    "LiftChart",
+    "Operation",
+    "OutputError",
+    "ParameterError",
+    "Parameters",
+    "ReachError",
+    "SampleError",
+    "Simulation",
+    "SingularPoseError",
+    "analyse",
+    "bucket_load",
+    "default_parameter_file",
+    "digging_forces",
+    "envelope",
+    "lift_chart",
+    "load_model",
+    "load_parameters",
+    "load_trajectory",
+    "move_operation",
+    "simulate",
+    "trajectory_operation",
+]
+
+if TYPE_CHECKING:  # for type checkers and editors: the same names, imported eagerly
+    from excavator.analysis.digging import DiggingForces, digging_forces
+    from excavator.analysis.envelope import Envelope, envelope
+    from excavator.analysis.lift_chart import LiftChart, lift_chart
+    from excavator.analysis.operation import Operation, analyse, move_operation
+    from excavator.analysis.simulation import Simulation, simulate
+    from excavator.analysis.trajectory import load_trajectory, trajectory_operation
+    from excavator.dynamics.model import ExcavatorModel, load_model
+    from excavator.errors import (
+        ExcavatorError,
+        OutputError,
+        ParameterError,
+        ReachError,
+        SampleError,
+        SingularPoseError,
+    )
+    from excavator.machine.parameters import Parameters, default_parameter_file, load_parameters
+    from excavator.machine.payload import BucketLoad, bucket_load
 
 
 def __getattr__(name: str) -> object:
-    """A public name, or a module such as ``excavator.viewer``, imported on first use."""
-    import importlib
-
+    """A public name, or a layer such as ``excavator.viewer``, imported on first use."""
     if name in _LAZY:
-        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+        value = getattr(importlib.import_module(f"excavator.{_LAZY[name]}"), name)
         globals()[name] = value
         return value
-    if name in _MODULES:
-        return importlib.import_module(f".{name}", __name__)
+    if name in _LAYERS:
+        return importlib.import_module(f"excavator.{name}")
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def __dir__() -> list[str]:
-    return sorted([*__all__, *_MODULES])
+    return sorted([*__all__, *_LAYERS, "__version__"])

@@ -3,7 +3,11 @@
 from __future__ import annotations
 
 __all__ = [
-    "ExcavatorError", "OutputError", "ParameterError", "ReachError", "SampleError",
+    "ExcavatorError",
+    "OutputError",
+    "ParameterError",
+    "ReachError",
+    "SampleError",
     "SingularPoseError",
 ]
 

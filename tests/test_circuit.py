@@ -9,19 +9,21 @@ import pinocchio as pin
 import pytest
 
 import excavator
-from excavator.capacity import envelope, lift_chart
-from excavator.circuit import duty
-from excavator.cli import main
-from excavator.kinematics import WORLD_FROM_PAPER
-from excavator.tables import Report, energies
+from excavator.analysis.circuit import duty
+from excavator.analysis.envelope import envelope
+from excavator.analysis.lift_chart import lift_chart
+from excavator.cli.arguments import main
+from excavator.io.tables import Report, energies
+from excavator.kinematics.frames import WORLD_FROM_PAPER
 
 BORES_MM = {"swing": (60, 30), "boom": (70, 40), "stick": (60, 35), "bucket": (60, 35)}
 
 
 def _areas_by_hand():
     cap = np.array([np.pi / 4 * (d / 1e3) ** 2 for d, _ in BORES_MM.values()])
-    annulus = np.array([np.pi / 4 * ((d / 1e3) ** 2 - (r / 1e3) ** 2)
-                        for d, r in BORES_MM.values()])
+    annulus = np.array(
+        [np.pi / 4 * ((d / 1e3) ** 2 - (r / 1e3) ** 2) for d, r in BORES_MM.values()]
+    )
     return cap, annulus
 
 
@@ -31,8 +33,9 @@ def test_pressure_flow_and_power_follow_their_definitions(params, move):
     pushing = move.force >= 0
     working = np.where(pushing, cap, annulus)
     np.testing.assert_allclose(load.pressure * working, np.abs(move.force), rtol=1e-12)
-    np.testing.assert_allclose(load.flow, np.where(pushing, 1, -1) * working * move.rate,
-                               rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(
+        load.flow, np.where(pushing, 1, -1) * working * move.rate, rtol=1e-12, atol=1e-15
+    )
     np.testing.assert_allclose(load.power, move.force * move.rate, rtol=1e-12)
     assert (load.pressure >= 0).all()
 
@@ -53,11 +56,11 @@ def _tip_force_by_hand(params, q, joint, radius_from):
     ends = [("C3", "H3"), ("C4", "H4")][joint - 2]
 
     def length(x):
-        p = excavator.pin_points(params, x[None])
+        p = excavator.hydraulics.pin_points(params, x[None])
         return np.linalg.norm(p[ends[1]] - p[ends[0]])
 
     lever = (length(q + step) - length(q - step)) / (2 * h)
-    poses = excavator.link_poses(params, q[None])
+    poses = excavator.kinematics.link_poses(params, q[None])
     tip = poses["bucket"][1][0] + poses["bucket"][0][0] @ [params.chain["l_34"], 0, 0]
     centre = poses[radius_from][1][0]
     return 21e6 * cap[joint] * abs(lever) / np.linalg.norm(tip - centre)
@@ -69,11 +72,11 @@ def test_iso_6015_forces_at_one_pose_by_hand(capsys, params):
     breakout = result["breakout_curve"]
     q = np.array([0.3, 0.6, -1.6, np.radians(breakout["bucket_angle"][4])])
     assert breakout["force"][4] == pytest.approx(
-        _tip_force_by_hand(params, q, 3, "bucket"), rel=1e-7)
+        _tip_force_by_hand(params, q, 3, "bucket"), rel=1e-7
+    )
     tearout = result["tearout_curve"]
     q = np.array([0.3, 0.6, np.radians(tearout["stick_angle"][7]), 0.0])
-    assert tearout["force"][7] == pytest.approx(
-        _tip_force_by_hand(params, q, 2, "stick"), rel=1e-7)
+    assert tearout["force"][7] == pytest.approx(_tip_force_by_hand(params, q, 2, "stick"), rel=1e-7)
     assert result["bucket_breakout"] == max(breakout["force"])
     assert result["arm_tearout"] == max(tearout["force"])
 
@@ -83,8 +86,7 @@ LBF = 4.4482216152605
 
 PUBLISHED_LBF = {
     # (bucket breakout, arm tear-out) of 1.8-1.9 t machines, in lbf, as the README cites them
-    "Bobcat E20, 4,211 lb (heavy-equipment-rates.blogspot.com, Bobcat's launch text)":
-        (3620, 1778),
+    "Bobcat E20, 4,211 lb (heavy-equipment-rates.blogspot.com, Bobcat's launch text)": (3620, 1778),
     "JCB 8018 CTS, 1.8 t class (Equipment World, 12 July 2013)": (3642, None),
 }
 
@@ -106,26 +108,37 @@ def test_digging_forces_are_those_of_machines_of_the_class(params, machine, publ
 def _cylinder(name, key, value):
     def edit(raw):
         raw["cylinders"][name][key]["value"] = value
+
     return edit
 
 
 def _circuit(key, value):
     def edit(raw):
         raw["circuit"][key]["value"] = value
+
     return edit
 
 
-@pytest.mark.parametrize(("edit", "column", "message"), [
-    (_cylinder("boom", "max_length", 1.09), "stroke_excess2", "boom cylinder outside its stroke"),
-    (_circuit("relief_pressure", 3), "relief_excess2", "boom cylinder above relief pressure"),
-    (_circuit("toggle_threshold", 0.15), "toggle_excess4", "bucket cylinder near toggle"),
-])
-def test_each_flag_is_raised_and_strict_fails(capsys, edited_params, tmp_path, edit, column,
-                                              message):
+@pytest.mark.parametrize(
+    ("edit", "column", "message"),
+    [
+        (
+            _cylinder("boom", "max_length", 1.09),
+            "stroke_excess2",
+            "boom cylinder outside its stroke",
+        ),
+        (_circuit("relief_pressure", 3), "relief_excess2", "boom cylinder above relief pressure"),
+        (_circuit("toggle_threshold", 0.15), "toggle_excess4", "bucket cylinder near toggle"),
+    ],
+)
+def test_each_flag_is_raised_and_strict_fails(
+    capsys, edited_params, tmp_path, edit, column, message
+):
     path = edited_params(edit)
     out_file = tmp_path / "forces.json"
-    status = main(["forces", "--params", str(path), "--format", "json", "--strict",
-                   "--output", str(out_file)])
+    status = main(
+        ["forces", "--params", str(path), "--format", "json", "--strict", "--output", str(out_file)]
+    )
     err = capsys.readouterr().err
     assert status == 1
     assert message in err and "from t = " in err and "by up to" in err
@@ -146,7 +159,7 @@ def test_envelope_worst_static_force_is_rnea_at_that_pose(loaded):
         for index in (result.worst_push[k], result.worst_pull[k]):
             q = result.q[index]
             tau = pin.rnea(loaded.model, loaded.data, q, np.zeros(4), np.zeros(4))
-            _, dl_dq = excavator.cylinder_lengths(loaded.params, q[None])
+            _, dl_dq = excavator.hydraulics.cylinder_lengths(loaded.params, q[None])
             assert result.force[index, k] == pytest.approx(tau[k] / dl_dq[0, k], rel=1e-9)
     assert np.abs(result.force[:, 0]).max() < 1e-9  # gravity is along the swing axis
 
@@ -155,18 +168,19 @@ def test_lift_capacity_puts_the_limiting_cylinder_at_relief(unloaded):
     params = unloaded.params
     chart = lift_chart(unloaded, np.array([2.0]), np.array([0.5]))
     mass = chart.capacity[0, 0]
-    q = excavator.inverse_kinematics(params, [[2.0, 0.5, 0.0]])[0]
+    q = excavator.kinematics.inverse_kinematics(params, [[2.0, 0.5, 0.0]])[0]
     model, data = unloaded.model, unloaded.data
     pin.computeJointJacobians(model, data, q)
     pin.updateFramePlacements(model, data)
-    jac = pin.getFrameJacobian(model, data, model.getFrameId("point_3"),
-                               pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3]
+    jac = pin.getFrameJacobian(
+        model, data, model.getFrameId("point_3"), pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    )[:3]
     tau = pin.rnea(model, data, q, np.zeros(4), np.zeros(4)) - jac.T @ (mass * model.gravity.linear)
-    _, dl_dq = excavator.cylinder_lengths(params, q[None])
+    _, dl_dq = excavator.hydraulics.cylinder_lengths(params, q[None])
     force = tau / dl_dq[0]
     cap, annulus = _areas_by_hand()
     low, high = -21e6 * annulus, 21e6 * cap
-    limiting = excavator.CYLINDERS.index(chart.limit[0, 0])
+    limiting = excavator.hydraulics.CYLINDERS.index(chart.limit[0, 0])
     assert min(abs(force[limiting] - high[limiting]), abs(force[limiting] - low[limiting])) < 1e-6
     for k in (1, 2):
         assert low[k] - 1e-6 <= force[k] <= high[k] + 1e-6
@@ -199,9 +213,13 @@ def test_plots_are_written_and_are_images(capsys, tmp_path):
 
     assert main(["plot", "--output", str(tmp_path)]) == 0
     names = sorted(p.name for p in tmp_path.iterdir())
-    assert names == ["digging_forces.png", "fig6_joint_angles.png",
-                     "fig7_cylinder_forces_loaded.png", "fig8_unloaded_torques_forces.png",
-                     "pressures.png"]
+    assert names == [
+        "digging_forces.png",
+        "fig6_joint_angles.png",
+        "fig7_cylinder_forces_loaded.png",
+        "fig8_unloaded_torques_forces.png",
+        "pressures.png",
+    ]
     for name in names:
         image = np.asarray(Image.open(tmp_path / name).convert("L"))
         assert image.shape[0] > 300 and image.shape[1] > 500
@@ -215,12 +233,16 @@ def test_envelope_heat_map(tmp_path):
     assert target.stat().st_size > 10_000
 
 
-@pytest.mark.parametrize(("edit", "message"), [
-    (_cylinder("stick", "rod", 70), "cylinders.stick.rod: the rod (70 mm) must be thinner"),
-    (_cylinder("boom", "min_length", 1.5), "cylinders.boom.min_length: must be below"),
-    (_circuit("relief_pressure", -1), "circuit.relief_pressure.value: must be positive"),
-])
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (_cylinder("stick", "rod", 70), "cylinders.stick.rod: the rod (70 mm) must be thinner"),
+        (_cylinder("boom", "min_length", 1.5), "cylinders.boom.min_length: must be below"),
+        (_circuit("relief_pressure", -1), "circuit.relief_pressure.value: must be positive"),
+    ],
+)
 def test_bad_cylinder_data_is_one_line(edited_params, edit, message):
-    with pytest.raises(excavator.ParameterError, match=message.replace("(", r"\(").replace(
-            ")", r"\)")):
+    with pytest.raises(
+        excavator.ParameterError, match=message.replace("(", r"\(").replace(")", r"\)")
+    ):
         excavator.load_parameters(edited_params(edit))

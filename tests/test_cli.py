@@ -11,10 +11,12 @@ import numpy as np
 import pytest
 
 import excavator
-from excavator.cli import main
+from excavator.cli.arguments import main
 
-CSV_COLUMNS = ["t", *(f"{name}{k}" for name in ("q", "qd", "qdd", "tau", "length", "force")
-                      for k in (1, 2, 3, 4))]
+CSV_COLUMNS = [
+    "t",
+    *(f"{name}{k}" for name in ("q", "qd", "qdd", "tau", "length", "force") for k in (1, 2, 3, 4)),
+]
 
 
 def run(capsys, *argv):
@@ -36,8 +38,18 @@ def test_forces_csv_is_the_move_operation_in_si(capsys, move):
 
 
 def test_forces_json_has_the_csv_keys(capsys):
-    status, out, _ = run(capsys, "forces", "--format", "json", "--samples", "11",
-                         "--duration", "1.5", "--payload", "cece")
+    status, out, _ = run(
+        capsys,
+        "forces",
+        "--format",
+        "json",
+        "--samples",
+        "11",
+        "--duration",
+        "1.5",
+        "--payload",
+        "cece",
+    )
     rows = json.loads(out)
     assert status == 0 and len(rows) == 11
     assert list(rows[0])[:25] == CSV_COLUMNS
@@ -50,7 +62,7 @@ def test_human_formats_name_cylinders_and_end_with_peaks(capsys, fmt, move):
     assert status == 0
     for name in ("swing", "boom", "stick", "bucket"):
         assert f"{name} F [kN]" in out
-    summary = out[out.index("Peaks and energies"):]
+    summary = out[out.index("Peaks and energies") :]
     boom_peak = move.force[:, 1].max() / 1e3
     assert f"{boom_peak:.3f}" in summary
     assert ("| ---:" in out or "|---:" in out) == (fmt == "markdown")
@@ -120,11 +132,14 @@ BAD_INPUTS = [
 
 
 @pytest.mark.parametrize(("argv", "message"), BAD_INPUTS, ids=[m for _, m in BAD_INPUTS])
-def test_bad_input_gives_one_line_and_no_output_file(capsys, tmp_path, edited_params, argv,
-                                                     message):
-    files = {"malformed": edited_params(_malformed) if "{malformed}" in argv else None,
-             "unreachable": edited_params(_unreachable) if "{unreachable}" in argv else None,
-             "missing": tmp_path / "absent.yaml"}
+def test_bad_input_gives_one_line_and_no_output_file(
+    capsys, tmp_path, edited_params, argv, message
+):
+    files = {
+        "malformed": edited_params(_malformed) if "{malformed}" in argv else None,
+        "unreachable": edited_params(_unreachable) if "{unreachable}" in argv else None,
+        "missing": tmp_path / "absent.yaml",
+    }
     argv = [a.format(**files) for a in argv]
     target = tmp_path / "out.txt"
     target.write_text("keep me")
@@ -134,7 +149,8 @@ def test_bad_input_gives_one_line_and_no_output_file(capsys, tmp_path, edited_pa
     assert err.count("\n") == 1 and message in err, err
     assert target.read_text() == "keep me"
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
-        ["out.txt", *(["edited.yaml"] if "edited.yaml" in " ".join(argv) else [])])
+        ["out.txt", *(["edited.yaml"] if "edited.yaml" in " ".join(argv) else [])]
+    )
 
 
 def test_failed_write_leaves_no_partial_file(capsys, tmp_path):
@@ -145,21 +161,32 @@ def test_failed_write_leaves_no_partial_file(capsys, tmp_path):
 
 
 def test_python_dash_m_and_console_script(tmp_path):
-    result = subprocess.run([sys.executable, "-m", "excavator", "forces", "--format", "csv",
-                             "--samples", "3"], capture_output=True, text=True, check=True)
+    result = subprocess.run(
+        [sys.executable, "-m", "excavator", "forces", "--format", "csv", "--samples", "3"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     assert result.stdout.splitlines()[0].startswith("t,q1,q2")
     assert len(result.stdout.splitlines()) == 4 and result.stderr == ""
-    bad = subprocess.run([sys.executable, "-m", "excavator", "forces", "--samples", "x"],
-                         capture_output=True, text=True, check=False)
+    bad = subprocess.run(
+        [sys.executable, "-m", "excavator", "forces", "--samples", "x"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and bad.stdout == ""
 
 
 def test_forces_does_not_import_the_viewer_stack():
-    code = ("import sys; from excavator.cli import main; main(['forces', '--samples', '3', "
-            "'--format', 'csv']); bad = [m for m in ('meshcat', 'pinocchio.visualize', "
-            "'matplotlib', 'yourdfpy') if m in sys.modules]; sys.stderr.write(repr(bad))")
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                            check=True)
+    code = (
+        "import sys; from excavator.cli import main; main(['forces', '--samples', '3', "
+        "'--format', 'csv']); bad = [m for m in ('meshcat', 'pinocchio.visualize', "
+        "'matplotlib', 'yourdfpy') if m in sys.modules]; sys.stderr.write(repr(bad))"
+    )
+    result = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    )
     assert result.stderr == "[]"
 
 
@@ -189,8 +216,18 @@ def test_unknown_method_is_one_line(capsys):
 
 
 def test_bench_reports_every_row_against_its_baseline(capsys):
-    status, out, err = run(capsys, "bench", "--samples", "20", "--pipeline-samples", "50",
-                           "--repeats", "1", "--format", "markdown")
+    status, out, err = run(
+        capsys,
+        "bench",
+        "--samples",
+        "20",
+        "--pipeline-samples",
+        "50",
+        "--repeats",
+        "1",
+        "--format",
+        "markdown",
+    )
     assert status == 0 and err == ""
     rows = [line.split("|")[1:-1] for line in out.splitlines() if line.startswith("| ")][1:]
     names = [r[1].strip() for r in rows]
@@ -203,8 +240,9 @@ def test_bench_reports_every_row_against_its_baseline(capsys):
 
 
 def test_a_bug_of_ours_exits_70_with_a_traceback_and_bad_input_still_exits_2(
-        capsys, monkeypatch, tmp_path):
-    from excavator import commands
+    capsys, monkeypatch, tmp_path
+):
+    from excavator.cli import commands
 
     def broken(args, outputs):
         outputs.open(args.output).write("half a table\n")

@@ -9,30 +9,33 @@ import pinocchio as pin
 import pytest
 
 import excavator
-from excavator.formulations import METHODS, Chain
+from excavator.dynamics.formulations import FORMULATIONS, Chain
 
-ROBOTS = Path(sysconfig.get_paths()["purelib"], "cmeel.prefix", "share", "example-robot-data",
-              "robots")
-OTHER_ROBOTS = {"ur5": "ur_description/urdf/ur5_robot.urdf",
-                "double_pendulum": "double_pendulum_description/urdf/double_pendulum.urdf"}
+ROBOTS = Path(
+    sysconfig.get_paths()["purelib"], "cmeel.prefix", "share", "example-robot-data", "robots"
+)
+OTHER_ROBOTS = {
+    "ur5": "ur_description/urdf/ur5_robot.urdf",
+    "double_pendulum": "double_pendulum_description/urdf/double_pendulum.urdf",
+}
 
 
 def _relative_error(tau, reference):
     return np.abs(tau - reference).max() / np.abs(reference).max()
 
 
-@pytest.mark.parametrize("method", list(METHODS))
+@pytest.mark.parametrize("method", list(FORMULATIONS))
 def test_loaded_move_operation_matches_rnea(loaded, move, method):
-    tau = excavator.inverse_dynamics(loaded, move.q, move.qd, move.qdd, method=method)
+    tau = excavator.dynamics.inverse_dynamics(loaded, move.q, move.qd, move.qdd, method=method)
     assert _relative_error(tau, move.tau) < 1e-9
 
 
-@pytest.mark.parametrize("method", list(METHODS))
+@pytest.mark.parametrize("method", list(FORMULATIONS))
 def test_random_states_with_and_without_payload(loaded, unloaded, random_poses, rng, method):
     qd, qdd = rng.normal(scale=2.0, size=(2, *random_poses.shape))
     for model in (loaded, unloaded):
-        reference = excavator.inverse_dynamics(model, random_poses, qd, qdd)
-        tau = excavator.inverse_dynamics(model, random_poses, qd, qdd, method=method)
+        reference = excavator.dynamics.inverse_dynamics(model, random_poses, qd, qdd)
+        tau = excavator.dynamics.inverse_dynamics(model, random_poses, qd, qdd, method=method)
         assert _relative_error(tau, reference) < 1e-9
 
 
@@ -53,13 +56,13 @@ def _robot(name):
 
 
 @pytest.mark.parametrize("robot", list(OTHER_ROBOTS))
-@pytest.mark.parametrize("method", list(METHODS))
+@pytest.mark.parametrize("method", list(FORMULATIONS))
 def test_other_robots_match_rnea(robot, method, rng):
     model = _robot(robot)
     data = model.createData()
     q, qd, qdd = rng.uniform(-np.pi, np.pi, size=(3, 100, model.nq))
     reference = np.array([pin.rnea(model, data, *s) for s in zip(q, qd, qdd, strict=True)])
-    tau = METHODS[method](Chain.from_model(model), q, qd, qdd)
+    tau = FORMULATIONS[method](Chain.from_model(model), q, qd, qdd)
     assert _relative_error(tau, reference) < 1e-9
 
 
@@ -68,9 +71,9 @@ def test_kinematics_velocities_are_derivatives_of_positions(rng):
     chain = Chain.from_model(model)
     q, qd = rng.uniform(-2, 2, size=(2, 20, model.nq))
     h = 1e-6
-    kin = excavator.formulations.kinematics(chain, q, qd, np.zeros_like(q))
-    ahead = excavator.formulations.kinematics(chain, q + h * qd, qd, np.zeros_like(q))
-    behind = excavator.formulations.kinematics(chain, q - h * qd, qd, np.zeros_like(q))
+    kin = excavator.dynamics.formulations.kinematics(chain, q, qd, np.zeros_like(q))
+    ahead = excavator.dynamics.formulations.kinematics(chain, q + h * qd, qd, np.zeros_like(q))
+    behind = excavator.dynamics.formulations.kinematics(chain, q - h * qd, qd, np.zeros_like(q))
     np.testing.assert_allclose((ahead.com - behind.com) / (2 * h), kin.com_v, atol=1e-8)
 
 
@@ -82,4 +85,4 @@ def test_non_revolute_chains_are_refused():
 
 def test_unknown_method_is_a_clear_error(loaded, move):
     with pytest.raises(excavator.ExcavatorError, match="unknown method 'newton'"):
-        excavator.inverse_dynamics(loaded, move.q, move.qd, move.qdd, method="newton")
+        excavator.dynamics.inverse_dynamics(loaded, move.q, move.qd, move.qdd, method="newton")

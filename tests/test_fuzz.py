@@ -13,7 +13,7 @@ from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 import excavator
-from excavator.cli import main
+from excavator.cli.arguments import main
 
 RAW = yaml.safe_load(excavator.default_parameter_file().read_text(encoding="utf-8"))
 
@@ -27,11 +27,17 @@ def _leaves(tree: Any, path: tuple[str, ...] = ()) -> list[tuple[str, ...]]:
 LEAVES = _leaves(RAW)
 SCALE = "scale"  # an edit that scales a number, so that most files stay plausible
 VALUES = st.one_of(
-    st.just(SCALE), st.floats(allow_nan=True, allow_infinity=True),
-    st.integers(-10**30, 10**30), st.text(max_size=12), st.none(), st.booleans(),
-    st.lists(st.floats(-1e3, 1e3), max_size=7))
-SETTINGS = settings(max_examples=60, deadline=None,
-                    suppress_health_check=[HealthCheck.function_scoped_fixture])
+    st.just(SCALE),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.integers(-(10**30), 10**30),
+    st.text(max_size=12),
+    st.none(),
+    st.booleans(),
+    st.lists(st.floats(-1e3, 1e3), max_size=7),
+)
+SETTINGS = settings(
+    max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
 
 
 def _no_nan(text: str) -> None:
@@ -53,8 +59,10 @@ def _check_run(capsys: pytest.CaptureFixture[str], argv: list[str]) -> None:
 
 
 @SETTINGS
-@given(edits=st.lists(st.tuples(st.sampled_from(LEAVES), VALUES), min_size=1, max_size=3),
-       scale=st.floats(0.2, 5.0))
+@given(
+    edits=st.lists(st.tuples(st.sampled_from(LEAVES), VALUES), min_size=1, max_size=3),
+    scale=st.floats(0.2, 5.0),
+)
 def test_perturbed_parameter_files(capsys, tmp_path: Path, edits, scale):
     raw = json.loads(json.dumps(RAW))
     for path, value in edits:
@@ -71,27 +79,37 @@ def test_perturbed_parameter_files(capsys, tmp_path: Path, edits, scale):
     _check_run(capsys, ["forces", "--params", str(file), "--samples", "5", "--format", "json"])
 
 
-COLUMN_VALUES = st.one_of(st.floats(allow_nan=True, allow_infinity=True),
-                          st.floats(-3.5, 3.5), st.floats(-1e-3, 1e-3))
+COLUMN_VALUES = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True), st.floats(-3.5, 3.5), st.floats(-1e-3, 1e-3)
+)
 RANDOM_ROW = st.lists(COLUMN_VALUES, min_size=7, max_size=7)
 _FORCE = st.floats(-2e4, 2e4)
 PLAUSIBLE = {  # rows near the machine's workspace, so that many files are valid
-    "t,q1,q2,q3,q4": st.tuples(st.floats(-1, 1), st.floats(-0.5, 1.2), st.floats(-2.7, -0.6),
-                               st.floats(-2.9, -0.1)),
-    "t,x3,y3,z3,pitch": st.tuples(st.floats(1.2, 2.8), st.floats(-0.8, 1.5),
-                                  st.floats(-0.8, 0.8), st.floats(-3.6, -2.6)),
-    "t,q1,q2,q3,q4,fx,fy,fz": st.tuples(st.floats(-1, 1), st.floats(-0.5, 1.2),
-                                        st.floats(-2.7, -0.6), st.floats(-2.9, -0.1),
-                                        _FORCE, _FORCE, _FORCE),
+    "t,q1,q2,q3,q4": st.tuples(
+        st.floats(-1, 1), st.floats(-0.5, 1.2), st.floats(-2.7, -0.6), st.floats(-2.9, -0.1)
+    ),
+    "t,x3,y3,z3,pitch": st.tuples(
+        st.floats(1.2, 2.8), st.floats(-0.8, 1.5), st.floats(-0.8, 0.8), st.floats(-3.6, -2.6)
+    ),
+    "t,q1,q2,q3,q4,fx,fy,fz": st.tuples(
+        st.floats(-1, 1),
+        st.floats(-0.5, 1.2),
+        st.floats(-2.7, -0.6),
+        st.floats(-2.9, -0.1),
+        _FORCE,
+        _FORCE,
+        _FORCE,
+    ),
 }
 
 
 @SETTINGS
-@given(form=st.sampled_from(["t,q1,q2,q3,q4", "t,x3,y3,z3,pitch", "t,q1,q2,q3,q4,fx,fy,fz"]),
-       data=st.data(),
-       steps=st.lists(st.one_of(st.floats(0.01, 0.5), st.floats(1e-9, 1.0)), min_size=8,
-                      max_size=8),
-       garbage=st.sampled_from(["", "", "", "x", " , ", "1e999", "\ufeff"]))
+@given(
+    form=st.sampled_from(["t,q1,q2,q3,q4", "t,x3,y3,z3,pitch", "t,q1,q2,q3,q4,fx,fy,fz"]),
+    data=st.data(),
+    steps=st.lists(st.one_of(st.floats(0.01, 0.5), st.floats(1e-9, 1.0)), min_size=8, max_size=8),
+    garbage=st.sampled_from(["", "", "", "x", " , ", "1e999", "\ufeff"]),
+)
 def test_random_trajectory_files(capsys, tmp_path: Path, form, data, steps, garbage):
     width = len(form.split(","))
     rows = data.draw(st.lists(PLAUSIBLE[form], min_size=3, max_size=8))
@@ -100,7 +118,7 @@ def test_random_trajectory_files(capsys, tmp_path: Path, form, data, steps, garb
     lines, t = [form], 0.0
     for row, dt in zip(rows, steps, strict=False):
         t += dt
-        lines.append(",".join(repr(v) for v in [t, *list(row)[:width - 1]]))
+        lines.append(",".join(repr(v) for v in [t, *list(row)[: width - 1]]))
     file = tmp_path / "fuzzed.csv"
     file.write_text("\n".join(lines) + "\n" + garbage, encoding="utf-8")
     _check_run(capsys, ["forces", "--trajectory", str(file), "--format", "json"])

@@ -68,86 +68,221 @@ GRAVITY = "gravity: {value: 9.81,"
 BOOM_MASS = "mass: {value: 175.48,"
 
 PARAMETER_FILES = [
-    Case("alias bomb", _forces_with(), "anchors and aliases are not allowed", limited=True,
-         files={"bad.yaml": "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
-             f"{chr(98 + i)}: &{chr(98 + i)} [*{chr(97 + i)}, *{chr(97 + i)}, *{chr(97 + i)}, "
-             f"*{chr(97 + i)}, *{chr(97 + i)}, *{chr(97 + i)}, *{chr(97 + i)}]\n"
-             for i in range(9))}),
-    Case("dev zero", ("forces", "--params", "/dev/zero"), "larger than 1,000,000 bytes",
-         limited=True),
-    Case("binary", _forces_with(), "not UTF-8 text: byte 0x80 at offset 0",
-         files={"bad.yaml": bytes(range(128, 256))}),
-    Case("windows-1252", _forces_with(), "not UTF-8 text: byte 0xe9 at offset",
-         files={"bad.yaml": "# Pelle hydraulique: caract\u00e9ristiques\n".encode("cp1252")}),
-    Case("duplicate key", _forces_with(), "'gravity': duplicate key at lines 11 and 12",
-         files=_params("gravity: {", "gravity: {value: 1, unit: m/s^2, symbol: g}\ngravity: {")),
-    Case("nan", _forces_with(), "gravity.value: must be finite, got nan",
-         files=_params(GRAVITY, "gravity: {value: .nan,")),
-    Case("inf", _forces_with(), "gravity.value: must be finite, got -inf",
-         files=_params(GRAVITY, "gravity: {value: -.inf,")),
-    Case("huge mass", _forces_with(), "links.boom.mass.value: 1e+07 is out of range",
-         files=_params(BOOM_MASS, "mass: {value: 1.0e+7,")),
-    Case("huge length", _forces_with(), "chain.l_12.value: 1000 is out of range",
-         files=_params("l_12: {value: 2.07,", "l_12: {value: 1e3,")),
+    Case(
+        "alias bomb",
+        _forces_with(),
+        "anchors and aliases are not allowed",
+        limited=True,
+        files={
+            "bad.yaml": "a: &a [x, x, x, x, x, x, x, x, x]\n"
+            + "".join(
+                f"{chr(98 + i)}: &{chr(98 + i)} [*{chr(97 + i)}, *{chr(97 + i)}, *{chr(97 + i)}, "
+                f"*{chr(97 + i)}, *{chr(97 + i)}, *{chr(97 + i)}, *{chr(97 + i)}]\n"
+                for i in range(9)
+            )
+        },
+    ),
+    Case(
+        "dev zero", ("forces", "--params", "/dev/zero"), "larger than 1,000,000 bytes", limited=True
+    ),
+    Case(
+        "binary",
+        _forces_with(),
+        "not UTF-8 text: byte 0x80 at offset 0",
+        files={"bad.yaml": bytes(range(128, 256))},
+    ),
+    Case(
+        "windows-1252",
+        _forces_with(),
+        "not UTF-8 text: byte 0xe9 at offset",
+        files={"bad.yaml": "# Pelle hydraulique: caract\u00e9ristiques\n".encode("cp1252")},
+    ),
+    Case(
+        "duplicate key",
+        _forces_with(),
+        "'gravity': duplicate key at lines 11 and 12",
+        files=_params("gravity: {", "gravity: {value: 1, unit: m/s^2, symbol: g}\ngravity: {"),
+    ),
+    Case(
+        "nan",
+        _forces_with(),
+        "gravity.value: must be finite, got nan",
+        files=_params(GRAVITY, "gravity: {value: .nan,"),
+    ),
+    Case(
+        "inf",
+        _forces_with(),
+        "gravity.value: must be finite, got -inf",
+        files=_params(GRAVITY, "gravity: {value: -.inf,"),
+    ),
+    Case(
+        "huge mass",
+        _forces_with(),
+        "links.boom.mass.value: 1e+07 is out of range",
+        files=_params(BOOM_MASS, "mass: {value: 1.0e+7,"),
+    ),
+    Case(
+        "huge length",
+        _forces_with(),
+        "chain.l_12.value: 1000 is out of range",
+        files=_params("l_12: {value: 2.07,", "l_12: {value: 1e3,"),
+    ),
     Case("missing", _forces_with("absent.yaml"), "cannot read parameter file"),
     Case("directory", ("forces", "--params", "{d}"), "cannot read parameter file"),
     Case("empty", _forces_with(), "a parameter file is a YAML mapping", files={"bad.yaml": ""}),
-    Case("not yaml", _forces_with(), "not valid YAML at line 2",
-         files={"bad.yaml": "a: 1\n  b: [\n"}),
-    Case("python tag", _forces_with(), "not valid YAML",
-         files={"bad.yaml": f"!!python/object/apply:os.system ['touch {MARKER}']\n"}),
-    Case("code in a value", _forces_with(), "gravity.value: must be a number, got str",
-         files=_params(GRAVITY, "gravity: {value: \"${__import__('os').system('touch "
-                       f"{MARKER}')}}\",")),
-    Case("long unknown key", _forces_with(), "unknown key",
-         files=_params("chain:\n", "chain:\n  " + "k" * 1000 + ": 1\n")),
-    Case("long schema", _forces_with(), "schema: must be",
-         files=_params("schema: excavator-parameters/1", "schema: " + "s" * 100_000)),
-    Case("a list", _forces_with(), "a parameter file is a YAML mapping",
-         files={"bad.yaml": "- 1\n- 2\n"}),
-    Case("inertia", _forces_with(), "links.boom.inertia: not positive definite",
-         files=_params("[6.81, 76.55, 82.00,", "[-6.81, 76.55, 82.00,")),
-    Case("unit", _forces_with(), "links.boom.mass.unit: must be 'kg', got 'lb'",
-         files=_params("mass: {value: 175.48, unit: kg", "mass: {value: 175.48, unit: lb")),
+    Case(
+        "not yaml", _forces_with(), "not valid YAML at line 2", files={"bad.yaml": "a: 1\n  b: [\n"}
+    ),
+    Case(
+        "python tag",
+        _forces_with(),
+        "not valid YAML",
+        files={"bad.yaml": f"!!python/object/apply:os.system ['touch {MARKER}']\n"},
+    ),
+    Case(
+        "code in a value",
+        _forces_with(),
+        "gravity.value: must be a number, got str",
+        files=_params(
+            GRAVITY, f"gravity: {{value: \"${{__import__('os').system('touch {MARKER}')}}\","
+        ),
+    ),
+    Case(
+        "long unknown key",
+        _forces_with(),
+        "unknown key",
+        files=_params("chain:\n", "chain:\n  " + "k" * 1000 + ": 1\n"),
+    ),
+    Case(
+        "long schema",
+        _forces_with(),
+        "schema: must be",
+        files=_params("schema: excavator-parameters/1", "schema: " + "s" * 100_000),
+    ),
+    Case(
+        "a list",
+        _forces_with(),
+        "a parameter file is a YAML mapping",
+        files={"bad.yaml": "- 1\n- 2\n"},
+    ),
+    Case(
+        "inertia",
+        _forces_with(),
+        "links.boom.inertia: not positive definite",
+        files=_params("[6.81, 76.55, 82.00,", "[-6.81, 76.55, 82.00,"),
+    ),
+    Case(
+        "unit",
+        _forces_with(),
+        "links.boom.mass.unit: must be 'kg', got 'lb'",
+        files=_params("mass: {value: 175.48, unit: kg", "mass: {value: 175.48, unit: lb"),
+    ),
 ]
 
 TRAJECTORY_FILES = [
-    Case("dev zero", ("forces", "--trajectory", "/dev/zero"), "trajectory file larger than",
-         limited=True),
-    Case("binary", TRAJECTORY, "not UTF-8 text: byte 0xff at offset 0",
-         files=_trajectory(b"\xff\xfe\x00t")),
-    Case("windows-1252", TRAJECTORY, "not UTF-8 text: byte 0xb0 at offset",
-         files=_trajectory("t,q1,q2,q3,q4\n0\u00b0,0,0,0,0\n".encode("cp1252"))),
-    Case("nan", TRAJECTORY, "row 3: nan is not finite",
-         files=_trajectory(_edit(JOINTS, "0.1,0,", "0.1,nan,"))),
-    Case("inf", TRAJECTORY, "row 4: -inf is not finite",
-         files=_trajectory(_edit(JOINTS, "0.2,0,", "0.2,-inf,"))),
-    Case("huge time", TRAJECTORY, "row 6: t = 1e+308 is out of range",
-         files=_trajectory(_edit(JOINTS, "0.4,", "1e308,"))),
-    Case("joint limits", TRAJECTORY, "row 5: stick angle -5.73 deg is outside its limits",
-         files=_trajectory(_edit(JOINTS, "0.3,0,0.5,-1.5", "0.3,0,0.5,-0.1"))),
-    Case("time goes back", TRAJECTORY, "row 4: time 0.05 s does not increase",
-         files=_trajectory(_edit(JOINTS, "0.2,", "0.05,"))),
-    Case("nanosecond steps", TRAJECTORY, "is less than 1e-06 s after",
-         files=_trajectory(_edit(JOINTS, "0.2,", "0.1000000001,"))),
-    Case("header", TRAJECTORY, "header must be t,x3,y3,z3,pitch or t,q1,q2,q3,q4",
-         files=_trajectory("t,a,b\n0,1,2\n")),
-    Case("repeated column", TRAJECTORY, "a column name is repeated",
-         files=_trajectory("t,q1,q1,q3,q4\n0,0,0,0,0\n")),
-    Case("partial tip force", TRAJECTORY, "tip force needs all of fx, fy, fz",
-         files=_trajectory("t,q1,q2,q3,q4,fx\n0,0,0,0,0,0\n")),
-    Case("huge tip force", TRAJECTORY, "row 2: fy = -1e+10 is out of range",
-         files=_trajectory(JOINTS.replace("q4\n", "q4,fx,fy,fz\n", 1).replace(
-             "-2\n", "-2,0,-1e10,0\n"))),
-    Case("too few rows", TRAJECTORY, "2 samples: a trajectory needs at least 4",
-         files=_trajectory("t,q1,q2,q3,q4\n0,0,0.5,-1.5,-2\n0.1,0,0.5,-1.5,-2\n")),
+    Case(
+        "dev zero",
+        ("forces", "--trajectory", "/dev/zero"),
+        "trajectory file larger than",
+        limited=True,
+    ),
+    Case(
+        "binary",
+        TRAJECTORY,
+        "not UTF-8 text: byte 0xff at offset 0",
+        files=_trajectory(b"\xff\xfe\x00t"),
+    ),
+    Case(
+        "windows-1252",
+        TRAJECTORY,
+        "not UTF-8 text: byte 0xb0 at offset",
+        files=_trajectory("t,q1,q2,q3,q4\n0\u00b0,0,0,0,0\n".encode("cp1252")),
+    ),
+    Case(
+        "nan",
+        TRAJECTORY,
+        "row 3: nan is not finite",
+        files=_trajectory(_edit(JOINTS, "0.1,0,", "0.1,nan,")),
+    ),
+    Case(
+        "inf",
+        TRAJECTORY,
+        "row 4: -inf is not finite",
+        files=_trajectory(_edit(JOINTS, "0.2,0,", "0.2,-inf,")),
+    ),
+    Case(
+        "huge time",
+        TRAJECTORY,
+        "row 6: t = 1e+308 is out of range",
+        files=_trajectory(_edit(JOINTS, "0.4,", "1e308,")),
+    ),
+    Case(
+        "joint limits",
+        TRAJECTORY,
+        "row 5: stick angle -5.73 deg is outside its limits",
+        files=_trajectory(_edit(JOINTS, "0.3,0,0.5,-1.5", "0.3,0,0.5,-0.1")),
+    ),
+    Case(
+        "time goes back",
+        TRAJECTORY,
+        "row 4: time 0.05 s does not increase",
+        files=_trajectory(_edit(JOINTS, "0.2,", "0.05,")),
+    ),
+    Case(
+        "nanosecond steps",
+        TRAJECTORY,
+        "is less than 1e-06 s after",
+        files=_trajectory(_edit(JOINTS, "0.2,", "0.1000000001,")),
+    ),
+    Case(
+        "header",
+        TRAJECTORY,
+        "header must be t,x3,y3,z3,pitch or t,q1,q2,q3,q4",
+        files=_trajectory("t,a,b\n0,1,2\n"),
+    ),
+    Case(
+        "repeated column",
+        TRAJECTORY,
+        "a column name is repeated",
+        files=_trajectory("t,q1,q1,q3,q4\n0,0,0,0,0\n"),
+    ),
+    Case(
+        "partial tip force",
+        TRAJECTORY,
+        "tip force needs all of fx, fy, fz",
+        files=_trajectory("t,q1,q2,q3,q4,fx\n0,0,0,0,0,0\n"),
+    ),
+    Case(
+        "huge tip force",
+        TRAJECTORY,
+        "row 2: fy = -1e+10 is out of range",
+        files=_trajectory(
+            JOINTS.replace("q4\n", "q4,fx,fy,fz\n", 1).replace("-2\n", "-2,0,-1e10,0\n")
+        ),
+    ),
+    Case(
+        "too few rows",
+        TRAJECTORY,
+        "2 samples: a trajectory needs at least 4",
+        files=_trajectory("t,q1,q2,q3,q4\n0,0,0.5,-1.5,-2\n0.1,0,0.5,-1.5,-2\n"),
+    ),
     Case("empty", TRAJECTORY, "empty trajectory file", files=_trajectory("")),
     Case("missing", ("forces", "--trajectory", "{d}/absent.csv"), "cannot read trajectory"),
-    Case("short row", TRAJECTORY, "row 2: 4 values, the header has 5",
-         files=_trajectory("t,q1,q2,q3,q4\n0,0,0.5,-1.5\n")),
-    Case("out of reach", TRAJECTORY, "row 4: point 3 at",
-         files=_trajectory("t,x3,y3,z3,pitch\n0,2,0.76,0,-3.14159\n0.1,2,0.76,0,-3.14159\n"
-                           "0.2,5,0.76,0,-3.14159\n0.3,2,0.76,0,-3.14159\n")),
+    Case(
+        "short row",
+        TRAJECTORY,
+        "row 2: 4 values, the header has 5",
+        files=_trajectory("t,q1,q2,q3,q4\n0,0,0.5,-1.5\n"),
+    ),
+    Case(
+        "out of reach",
+        TRAJECTORY,
+        "row 4: point 3 at",
+        files=_trajectory(
+            "t,x3,y3,z3,pitch\n0,2,0.76,0,-3.14159\n0.1,2,0.76,0,-3.14159\n"
+            "0.2,5,0.76,0,-3.14159\n0.3,2,0.76,0,-3.14159\n"
+        ),
+    ),
     Case("long header", TRAJECTORY, "header must be", files=_trajectory("x" * 100_000 + "\n")),
 ]
 
@@ -162,24 +297,42 @@ CLI_VALUES = [
     Case("one sample", ("forces", "--samples", "1"), "must be at least 2"),
     Case("samples 10^23", ("forces", "--samples", "9" * 23), "is not a whole number"),
     Case("nanosecond step", ("simulate", "--dt", "1e-9"), "--dt: must be a positive number"),
-    Case("step over duration", ("simulate", "--dt", "0.5", "--duration", "0.1"),
-         "--dt 0.5 s is longer than --duration 0.1 s"),
+    Case(
+        "step over duration",
+        ("simulate", "--dt", "0.5", "--duration", "0.1"),
+        "--dt 0.5 s is longer than --duration 0.1 s",
+    ),
     Case("grid 1", ("envelope", "--grid", "1"), "must be at least 2"),
     Case("grid 10^6", ("envelope", "--grid", "1000000"), "would need about", limited=True),
     Case("speed 0", ("play", "--speed", "0"), "--speed: must be a positive number"),
     Case("budget 0", ("forces", "--memory-budget", "0"), "memory budget must be between"),
     Case("budget banana", ("forces", "--memory-budget", "banana"), "memory budget must be"),
-    Case("digging 10^9", ("digging-forces", "--samples", "1000000000"), "would need about",
-         limited=True),
-    Case("bench 10^10", ("bench", "--pipeline-samples", "10000000000"), "would need about",
-         limited=True),
-    Case("page of 10^9 steps", ("simulate", "--duration", "1e6", "--html", "{d}/p.html"),
-         "a playback page of 1000000000 steps would need about", limited=True),
+    Case(
+        "digging 10^9",
+        ("digging-forces", "--samples", "1000000000"),
+        "would need about",
+        limited=True,
+    ),
+    Case(
+        "bench 10^10",
+        ("bench", "--pipeline-samples", "10000000000"),
+        "would need about",
+        limited=True,
+    ),
+    Case(
+        "page of 10^9 steps",
+        ("simulate", "--duration", "1e6", "--html", "{d}/p.html"),
+        "a playback page of 1000000000 steps would need about",
+        limited=True,
+    ),
     Case("gains", ("simulate", "--gains=-1,2"), "--gains: must be"),
     Case("soil density 0", ("payload", "--soil-density", "0"), "--soil-density: must be"),
-    Case("budget 1k", ("forces", "--samples", "100", "--trajectory", "{d}/ok.csv",
-                       "--memory-budget", "1k"), "over the budget of 1.0 KiB",
-         files={"ok.csv": JOINTS}),
+    Case(
+        "budget 1k",
+        ("forces", "--samples", "100", "--trajectory", "{d}/ok.csv", "--memory-budget", "1k"),
+        "over the budget of 1.0 KiB",
+        files={"ok.csv": JOINTS},
+    ),
 ]
 
 
@@ -189,64 +342,147 @@ def _read_only(folder: Path) -> None:
 
 OUTPUTS = [
     Case("dev full", ("forces", "--output", "/dev/full"), "/dev/full: cannot write: No space"),
-    Case("no folder", ("forces", "--output", "{d}/nofolder/out.csv"),
-         "nofolder/out.csv: cannot write: No such file or directory"),
+    Case(
+        "no folder",
+        ("forces", "--output", "{d}/nofolder/out.csv"),
+        "nofolder/out.csv: cannot write: No such file or directory",
+    ),
     Case("a directory", ("forces", "--output", "{d}"), "is a directory"),
-    Case("inside a file", ("forces", "--output", "{d}/file.txt/out.csv"),
-         "file.txt/out.csv: cannot write: Not a directory", setup=_read_only),
+    Case(
+        "inside a file",
+        ("forces", "--output", "{d}/file.txt/out.csv"),
+        "file.txt/out.csv: cannot write: Not a directory",
+        setup=_read_only,
+    ),
     Case("proc", ("forces", "--output", "/proc/version"), "/proc/version: cannot write"),
-    Case("plot side file", ("envelope", "--grid", "4", "--output", "{d}/out.txt", "--plot",
-                            "{d}/nofolder/heat.png"), "nofolder/heat.png: cannot write"),
-    Case("html side file", ("simulate", "--duration", "0.01", "--output", "{d}/out.csv",
-                            "--html", "{d}/nofolder/sim.html"), "nofolder/sim.html"),
-    Case("failed run keeps the old file", ("forces", "--params", "{d}/absent.yaml",
-                                           "--output", "{d}/file.txt"), "cannot read",
-         setup=_read_only),
-    Case("plot onto a file", ("plot", "--output", "{d}/file.txt"), "file.txt",
-         setup=_read_only),
-    Case("page to dev full", ("play", "--samples", "5", "--html", "/dev/full"),
-         "/dev/full: cannot write: No space"),
+    Case(
+        "plot side file",
+        ("envelope", "--grid", "4", "--output", "{d}/out.txt", "--plot", "{d}/nofolder/heat.png"),
+        "nofolder/heat.png: cannot write",
+    ),
+    Case(
+        "html side file",
+        (
+            "simulate",
+            "--duration",
+            "0.01",
+            "--output",
+            "{d}/out.csv",
+            "--html",
+            "{d}/nofolder/sim.html",
+        ),
+        "nofolder/sim.html",
+    ),
+    Case(
+        "failed run keeps the old file",
+        ("forces", "--params", "{d}/absent.yaml", "--output", "{d}/file.txt"),
+        "cannot read",
+        setup=_read_only,
+    ),
+    Case("plot onto a file", ("plot", "--output", "{d}/file.txt"), "file.txt", setup=_read_only),
+    Case(
+        "page to dev full",
+        ("play", "--samples", "5", "--html", "/dev/full"),
+        "/dev/full: cannot write: No space",
+    ),
 ]
 
 SIGNALS = [
-    Case("forces SIGINT", ("forces", "--samples", "100000000", "--format", "csv", "--output",
-                           "{d}/out.csv"), "excavator: interrupted", 130, signal=signal.SIGINT),
-    Case("forces SIGTERM", ("forces", "--samples", "100000000", "--output", "{d}/out.txt"),
-         "stopped by SIGTERM", 143, signal=signal.SIGTERM),
-    Case("forces SIGHUP", ("forces", "--samples", "100000000", "--format", "json"),
-         "stopped by SIGHUP", 129, signal=signal.SIGHUP),
-    Case("forces to stdout SIGINT", ("forces", "--samples", "100000000", "--format", "csv"),
-         "excavator: interrupted", 130, signal=signal.SIGINT),
-    Case("simulate SIGINT", ("simulate", "--duration", "1000", "--output", "{d}/sim.csv"),
-         "excavator: interrupted", 130, signal=signal.SIGINT),
-    Case("simulate SIGTERM", ("simulate", "--duration", "1000", "--format", "csv"),
-         "stopped by SIGTERM", 143, signal=signal.SIGTERM),
-    Case("envelope SIGTERM", ("envelope", "--grid", "1000", "--plot", "{d}/heat.png",
-                              "--output", "{d}/worst.txt"), "stopped by SIGTERM", 143,
-         signal=signal.SIGTERM),
+    Case(
+        "forces SIGINT",
+        ("forces", "--samples", "100000000", "--format", "csv", "--output", "{d}/out.csv"),
+        "excavator: interrupted",
+        130,
+        signal=signal.SIGINT,
+    ),
+    Case(
+        "forces SIGTERM",
+        ("forces", "--samples", "100000000", "--output", "{d}/out.txt"),
+        "stopped by SIGTERM",
+        143,
+        signal=signal.SIGTERM,
+    ),
+    Case(
+        "forces SIGHUP",
+        ("forces", "--samples", "100000000", "--format", "json"),
+        "stopped by SIGHUP",
+        129,
+        signal=signal.SIGHUP,
+    ),
+    Case(
+        "forces to stdout SIGINT",
+        ("forces", "--samples", "100000000", "--format", "csv"),
+        "excavator: interrupted",
+        130,
+        signal=signal.SIGINT,
+    ),
+    Case(
+        "simulate SIGINT",
+        ("simulate", "--duration", "1000", "--output", "{d}/sim.csv"),
+        "excavator: interrupted",
+        130,
+        signal=signal.SIGINT,
+    ),
+    Case(
+        "simulate SIGTERM",
+        ("simulate", "--duration", "1000", "--format", "csv"),
+        "stopped by SIGTERM",
+        143,
+        signal=signal.SIGTERM,
+    ),
+    Case(
+        "envelope SIGTERM",
+        ("envelope", "--grid", "1000", "--plot", "{d}/heat.png", "--output", "{d}/worst.txt"),
+        "stopped by SIGTERM",
+        143,
+        signal=signal.SIGTERM,
+    ),
 ]
 
 VIEWER = [
-    Case("play SIGTERM", ("play", "--samples", "11"), "stopped by SIGTERM", 143,
-         signal=signal.SIGTERM),
-    Case("play SIGHUP", ("play", "--samples", "11"), "stopped by SIGHUP", 129,
-         signal=signal.SIGHUP),
-    Case("play SIGINT", ("play", "--samples", "11"), "excavator: interrupted", 130,
-         signal=signal.SIGINT),
-    Case("play no folder", ("play", "--samples", "5", "--html", "{d}/nofolder/p.html"),
-         "nofolder/p.html: cannot write"),
+    Case(
+        "play SIGTERM",
+        ("play", "--samples", "11"),
+        "stopped by SIGTERM",
+        143,
+        signal=signal.SIGTERM,
+    ),
+    Case(
+        "play SIGHUP", ("play", "--samples", "11"), "stopped by SIGHUP", 129, signal=signal.SIGHUP
+    ),
+    Case(
+        "play SIGINT",
+        ("play", "--samples", "11"),
+        "excavator: interrupted",
+        130,
+        signal=signal.SIGINT,
+    ),
+    Case(
+        "play no folder",
+        ("play", "--samples", "5", "--html", "{d}/nofolder/p.html"),
+        "nofolder/p.html: cannot write",
+    ),
     Case("play speed", ("play", "--speed", "1e9"), "--speed: must be a positive number"),
-    Case("play frames", ("play", "--samples", "100000000000"), "would need about",
-         limited=True),
-    Case("play bad params", ("play", "--params", "{d}/bad.yaml"), "duplicate key",
-         files=_params("gravity: {", "gravity: {value: 1, unit: m/s^2, symbol: g}\ngravity: {")),
+    Case("play frames", ("play", "--samples", "100000000000"), "would need about", limited=True),
+    Case(
+        "play bad params",
+        ("play", "--params", "{d}/bad.yaml"),
+        "duplicate key",
+        files=_params("gravity: {", "gravity: {value: 1, unit: m/s^2, symbol: g}\ngravity: {"),
+    ),
 ]
 
-CLASSES = {"parameter file": PARAMETER_FILES, "trajectory file": TRAJECTORY_FILES,
-           "command-line value": CLI_VALUES, "output": OUTPUTS, "signal": SIGNALS,
-           "viewer": VIEWER}
-CASES = [pytest.param(case, id=f"{kind}: {case.id}")
-         for kind, cases in CLASSES.items() for case in cases]
+CLASSES = {
+    "parameter file": PARAMETER_FILES,
+    "trajectory file": TRAJECTORY_FILES,
+    "command-line value": CLI_VALUES,
+    "output": OUTPUTS,
+    "signal": SIGNALS,
+    "viewer": VIEWER,
+}
+CASES = [
+    pytest.param(case, id=f"{kind}: {case.id}") for kind, cases in CLASSES.items() for case in cases
+]
 
 
 def test_the_suite_is_large_enough():
@@ -255,9 +491,10 @@ def test_the_suite_is_large_enough():
 
 
 def _snapshot(folder: Path) -> dict[str, tuple[int, int, int]]:
-    return {str(p.relative_to(folder)): (p.stat().st_size, p.stat().st_mtime_ns,
-                                         p.stat().st_mode)
-            for p in folder.rglob("*")}
+    return {
+        str(p.relative_to(folder)): (p.stat().st_size, p.stat().st_mtime_ns, p.stat().st_mode)
+        for p in folder.rglob("*")
+    }
 
 
 def _limit() -> None:
@@ -275,11 +512,19 @@ def _run(case: Case, folder: Path) -> subprocess.CompletedProcess[str]:
     command = [sys.executable, "-m", "excavator", *argv]
     env = {**os.environ, "COLUMNS": "100"}
     if case.signal is None:
-        return subprocess.run(command, capture_output=True, text=True, cwd=folder, env=env,
-                              preexec_fn=_limit if case.limited else None, timeout=300,
-                              check=False)
-    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True, cwd=folder, env=env)
+        return subprocess.run(
+            command,
+            capture_output=True,
+            text=True,
+            cwd=folder,
+            env=env,
+            preexec_fn=_limit if case.limited else None,
+            timeout=300,
+            check=False,
+        )
+    proc = subprocess.Popen(
+        command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=folder, env=env
+    )
     if case.argv[0] == "play":
         assert proc.stderr is not None
         assert "viewer at http://127.0.0.1:" in proc.stderr.readline()
@@ -313,14 +558,22 @@ def test_hostile_input(case: Case, tmp_path: Path):
 
 
 def test_viewer_refuses_other_addresses_and_leaves_nothing_listening():
-    proc = subprocess.Popen([sys.executable, "-m", "excavator", "play", "--samples", "11"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "excavator", "play", "--samples", "11"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         assert proc.stderr is not None
         line = proc.stderr.readline()
         port = int(line.split("127.0.0.1:")[1].split("/")[0])
-        servers = [int(p) for p in subprocess.run(["pgrep", "-P", str(proc.pid)],
-                                                   capture_output=True, text=True).stdout.split()]
+        servers = [
+            int(p)
+            for p in subprocess.run(
+                ["pgrep", "-P", str(proc.pid)], capture_output=True, text=True
+            ).stdout.split()
+        ]
         assert len(servers) == 1
         sockets = _listening(servers[0])
         assert sockets and all("127.0.0.1:" in s for s in sockets.splitlines()), sockets
@@ -332,17 +585,26 @@ def test_viewer_refuses_other_addresses_and_leaves_nothing_listening():
         proc.send_signal(signal.SIGTERM)
         proc.communicate(timeout=30)
     time.sleep(0.5)
-    assert _listening(servers[0]) == "" and subprocess.run(
-        ["kill", "-0", str(servers[0])], capture_output=True).returncode != 0
+    assert (
+        _listening(servers[0]) == ""
+        and subprocess.run(["kill", "-0", str(servers[0])], capture_output=True).returncode != 0
+    )
 
 
 def test_viewer_server_dies_with_a_killed_player():
-    proc = subprocess.Popen([sys.executable, "-m", "excavator", "play", "--samples", "11"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "excavator", "play", "--samples", "11"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     assert proc.stderr is not None
     proc.stderr.readline()
-    server = int(subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True,
-                                text=True).stdout.split()[0])
+    server = int(
+        subprocess.run(
+            ["pgrep", "-P", str(proc.pid)], capture_output=True, text=True
+        ).stdout.split()[0]
+    )
     proc.kill()  # SIGKILL: no handler runs; the server sees its stdin close
     proc.wait(timeout=30)
     deadline = time.monotonic() + 10
@@ -361,18 +623,37 @@ def _other_address() -> str | None:
 def test_awkward_names_work_and_run_no_code(tmp_path):
     """File and folder names with quotes, $, braces, parentheses, semicolons, spaces and
     non-ASCII letters, and a name that is a Python expression creating a marker file."""
-    names = ["o'brien's machines/mini.yaml", 'say "hi"/m.yaml', "$HOME{x}(y);z/m.yaml",
-             "über maschine/bagger.yaml",
-             f"x'),__import__('os').system('touch {MARKER}'),('.yaml",
-             f"${{__import__('os').system('touch {MARKER}')}}.yaml",
-             "[c for c in ().__class__.__base__.__subclasses__()].yaml"]
+    names = [
+        "o'brien's machines/mini.yaml",
+        'say "hi"/m.yaml',
+        "$HOME{x}(y);z/m.yaml",
+        "über maschine/bagger.yaml",
+        f"x'),__import__('os').system('touch {MARKER}'),('.yaml",
+        f"${{__import__('os').system('touch {MARKER}')}}.yaml",
+        "[c for c in ().__class__.__base__.__subclasses__()].yaml",
+    ]
     for name in names:
         path = tmp_path / name
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(PARAMS, encoding="utf-8")
-        result = subprocess.run([sys.executable, "-m", "excavator", "forces", "--params",
-                                 str(path), "--samples", "3", "--format", "csv"],
-                                capture_output=True, text=True, cwd=tmp_path, check=False)
+        result = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "excavator",
+                "forces",
+                "--params",
+                str(path),
+                "--samples",
+                "3",
+                "--format",
+                "csv",
+            ],
+            capture_output=True,
+            text=True,
+            cwd=tmp_path,
+            check=False,
+        )
         assert result.returncode == 0, (name, result.stderr)
         assert result.stdout.count("\n") == 4
     assert not list(tmp_path.rglob(MARKER))
@@ -399,16 +680,25 @@ def test_a_byte_order_mark_is_accepted(tmp_path):
 
 
 def _excavator(*argv: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "excavator", *argv], capture_output=True,
-                          text=True, cwd=cwd, check=False)
+    return subprocess.run(
+        [sys.executable, "-m", "excavator", *argv],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        check=False,
+    )
 
 
 def test_output_keeps_the_mode_of_the_file_it_replaces(tmp_path):
     target = tmp_path / "out.csv"
     target.write_text("old\n")
     target.chmod(0o600)
-    assert _excavator("forces", "--samples", "3", "--format", "csv", "--output",
-                      str(target)).returncode == 0
+    assert (
+        _excavator(
+            "forces", "--samples", "3", "--format", "csv", "--output", str(target)
+        ).returncode
+        == 0
+    )
     assert (target.stat().st_mode & 0o777) == 0o600
     assert target.read_text().startswith("t,q1,")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out.csv"]  # no temporary left
@@ -419,22 +709,40 @@ def test_output_follows_a_symlink_and_writes_a_device_in_place(tmp_path):
     real.write_text("old\n")
     link = tmp_path / "link.csv"
     link.symlink_to(real)
-    assert _excavator("forces", "--samples", "3", "--format", "csv", "--output",
-                      str(link)).returncode == 0
+    assert (
+        _excavator("forces", "--samples", "3", "--format", "csv", "--output", str(link)).returncode
+        == 0
+    )
     assert link.is_symlink() and real.read_text().startswith("t,q1,")
     before = os.stat("/dev/null")
     assert _excavator("forces", "--samples", "3", "--output", "/dev/null").returncode == 0
     after = os.stat("/dev/null")
-    assert (after.st_mode, after.st_rdev, after.st_ino) == (before.st_mode, before.st_rdev,
-                                                            before.st_ino)
+    assert (after.st_mode, after.st_rdev, after.st_ino) == (
+        before.st_mode,
+        before.st_rdev,
+        before.st_ino,
+    )
 
 
 def test_output_into_a_fifo_is_written_directly(tmp_path):
     fifo = tmp_path / "pipe"
     os.mkfifo(fifo)
-    proc = subprocess.Popen([sys.executable, "-m", "excavator", "forces", "--samples", "3",
-                             "--format", "csv", "--output", str(fifo)],
-                            stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "excavator",
+            "forces",
+            "--samples",
+            "3",
+            "--format",
+            "csv",
+            "--output",
+            str(fifo),
+        ],
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     with fifo.open() as reader:
         text = reader.read()
     assert proc.wait(timeout=60) == 0 and text.count("\n") == 4
@@ -443,21 +751,35 @@ def test_output_into_a_fifo_is_written_directly(tmp_path):
 
 def _peak_rss_kb(*argv: str) -> int:
     """Peak resident memory (kB) of one ``excavator`` run, measured by a wrapper process."""
-    probe = ("import resource, subprocess, sys; "
-             "subprocess.run([sys.executable, '-m', 'excavator', *sys.argv[1:]], check=True); "
-             "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)")
-    out = subprocess.run([sys.executable, "-c", probe, *argv], capture_output=True,
-                         text=True, check=True).stdout
+    probe = (
+        "import resource, subprocess, sys; "
+        "subprocess.run([sys.executable, '-m', 'excavator', *sys.argv[1:]], check=True); "
+        "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", probe, *argv], capture_output=True, text=True, check=True
+    ).stdout
     return int(out)
 
 
 def test_streamed_forces_use_memory_that_does_not_grow_with_samples(tmp_path):
     def extra(samples: int) -> int:
-        return _peak_rss_kb("forces", "--samples", str(samples), "--format", "csv",
-                            "--output", str(tmp_path / "out.csv")) - base
+        return (
+            _peak_rss_kb(
+                "forces",
+                "--samples",
+                str(samples),
+                "--format",
+                "csv",
+                "--output",
+                str(tmp_path / "out.csv"),
+            )
+            - base
+        )
 
-    base = _peak_rss_kb("forces", "--samples", "10", "--format", "csv", "--output",
-                        str(tmp_path / "out.csv"))
+    base = _peak_rss_kb(
+        "forces", "--samples", "10", "--format", "csv", "--output", str(tmp_path / "out.csv")
+    )
     small, large = extra(100_000), extra(1_000_000)
     assert (tmp_path / "out.csv").read_text().count("\n") == 1_000_001
     assert large <= 1.5 * small, (base, small, large)

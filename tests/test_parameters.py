@@ -21,6 +21,7 @@ def _set(path, value):
         for key in path[:-1]:
             node = node[key]
         node[path[-1]] = value
+
     return edit
 
 
@@ -30,27 +31,38 @@ def _delete(path):
         for key in path[:-1]:
             node = node[key]
         del node[path[-1]]
+
     return edit
 
 
 BAD_FILES = [
     (_delete(["links", "boom", "mass"]), "links.boom.mass: missing key"),
-    (_set(["links", "boom", "colour"], {"value": 1, "unit": "1", "symbol": "c"}),
-     "links.boom.colour: unknown key"),
+    (
+        _set(["links", "boom", "colour"], {"value": 1, "unit": "1", "symbol": "c"}),
+        "links.boom.colour: unknown key",
+    ),
     (_set(["chain", "l_12", "value"], "long"), "chain.l_12.value: must be a number"),
     (_set(["links", "stick", "mass", "value"], -50.54), "links.stick.mass.value: must be positive"),
     (_set(["chain", "l_23", "value"], 0), "chain.l_23.value: must be positive"),
     (_set(["chain", "l_23", "unit"], "mm"), "chain.l_23.unit: must be 'm'"),
-    (_set(["links", "bucket", "inertia", "value"], [1.0, 1.0, 1.0, 2.0, 0, 0]),
-     "links.bucket.inertia: not positive definite"),
-    (_set(["links", "boom", "inertia", "value"], [1.0, 1.0, 5.0, 0, 0, 0]),
-     "links.boom.inertia: principal moments"),
-    (_set(["links", "base", "com_side", "value"], 0),
-     "links.base.com_side.value: must be +1 or -1"),
+    (
+        _set(["links", "bucket", "inertia", "value"], [1.0, 1.0, 1.0, 2.0, 0, 0]),
+        "links.bucket.inertia: not positive definite",
+    ),
+    (
+        _set(["links", "boom", "inertia", "value"], [1.0, 1.0, 5.0, 0, 0, 0]),
+        "links.boom.inertia: principal moments",
+    ),
+    (
+        _set(["links", "base", "com_side", "value"], 0),
+        "links.base.com_side.value: must be +1 or -1",
+    ),
     (_set(["limits", "boom", "value"], [70, -30]), "limits.boom.value: lower limit"),
     (_set(["chain", "l_01", "value"], float("nan")), "chain.l_01.value: must be finite"),
-    (_set(["cylinders", "bucket", "l_B2H4", "value"], 0.9),
-     "cylinders.bucket: the six-bar linkage cannot close"),
+    (
+        _set(["cylinders", "bucket", "l_B2H4", "value"], 0.9),
+        "cylinders.bucket: the six-bar linkage cannot close",
+    ),
     (_set(["limits", "stick", "value"], [-179, 10]), "cylinders.stick: dead centre"),
     (_set(["schema"], "v0"), "schema: must be"),
 ]

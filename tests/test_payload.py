@@ -26,9 +26,9 @@ def test_volumes_add_up_and_scale_with_density(params):
 
 
 def test_model_payload_choices(params):
-    assert excavator.payload_mass(params, "none") == 0.0
-    assert excavator.payload_mass(params, 120.0) == 120.0
-    assert excavator.payload_mass(params, "cece") == pytest.approx(74.08, abs=5e-3)
+    assert excavator.machine.resolve_payload(params, "none") == 0.0
+    assert excavator.machine.resolve_payload(params, 120.0) == 120.0
+    assert excavator.machine.resolve_payload(params, "cece") == pytest.approx(74.08, abs=5e-3)
     for bad in ("gravel", -1.0, float("nan")):
         with pytest.raises(excavator.ExcavatorError):
-            excavator.payload_mass(params, bad)
+            excavator.machine.resolve_payload(params, bad)

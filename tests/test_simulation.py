@@ -11,9 +11,7 @@ import pinocchio as pin
 import pytest
 
 import excavator
-from excavator.cli import main
-from excavator.kinematics import WORLD_FROM_PAPER
-from excavator.simulation import (
+from excavator.analysis.simulation import (
     ComputedTorque,
     euler_step,
     integrate,
@@ -21,13 +19,17 @@ from excavator.simulation import (
     rk4_step,
     simulate,
 )
+from excavator.cli.arguments import main
+from excavator.kinematics.frames import WORLD_FROM_PAPER
 
 
 def _free(model):
     """x' = f(x) with no input: ABA at zero torque."""
+
     def f(_t, x):
         q, qd = x[:4], x[4:]
         return np.concatenate([qd, pin.aba(model.model, model.data, q, qd, np.zeros(4))])
+
     return f
 
 
@@ -61,8 +63,9 @@ def test_kinetic_energy_is_conserved_without_input_or_gravity(loaded, start):
 def test_total_energy_is_conserved_under_gravity_alone(loaded, start):
     states = integrate(_free(loaded), start, 1e-3, 300)
     energy = np.array([_energy(loaded, x) for x in states])
-    swing = np.ptp([pin.computeKineticEnergy(loaded.model, loaded.data, x[:4], x[4:])
-                    for x in states])
+    swing = np.ptp(
+        [pin.computeKineticEnergy(loaded.model, loaded.data, x[:4], x[4:]) for x in states]
+    )
     assert swing > 100  # J moves between kinetic and potential energy
     assert np.abs(energy - energy[0]).max() < 1e-6 * swing
 
@@ -95,7 +98,7 @@ def test_inverse_dynamics_of_the_simulated_motion_returns_the_applied_torques(lo
     push = move.force[0] * 1.05  # a little more than holding the start: the arm moves off
     sim = simulate(loaded, _Constant(push), reference, move.q[0], move.qd[0], steps)
     qdd = (sim.qd[2:] - sim.qd[:-2]) / (2 * dt)  # from the simulated states alone
-    tau = excavator.inverse_dynamics(loaded, sim.q[1:-1], sim.qd[1:-1], qdd)
+    tau = excavator.dynamics.inverse_dynamics(loaded, sim.q[1:-1], sim.qd[1:-1], qdd)
     assert np.ptp(sim.q[:, 1]) > 1e-3  # rad: it moved
     np.testing.assert_allclose(tau, sim.tau[1:-1], atol=1e-4 * np.abs(sim.tau).max())
 
@@ -103,8 +106,14 @@ def test_inverse_dynamics_of_the_simulated_motion_returns_the_applied_torques(lo
 def test_tracking_error_is_under_a_millimetre_after_one_second(loaded):
     dt, steps = 1e-3, 1500
     reference = move_reference(loaded.params, dt, steps)
-    sim = simulate(loaded, ComputedTorque(loaded), reference, reference.q[0] + np.radians(2),
-                   reference.qd[0], steps)
+    sim = simulate(
+        loaded,
+        ComputedTorque(loaded),
+        reference,
+        reference.q[0] + np.radians(2),
+        reference.qd[0],
+        steps,
+    )
     assert sim.error[0] > 0.05  # m: the start really is off
     assert sim.error[sim.t >= 1.0].max() < 1e-3
 
@@ -114,8 +123,14 @@ def test_an_unknown_payload_costs_tracking_error(loaded, unloaded):
     reference = move_reference(loaded.params, dt, steps)
     errors = []
     for controller_model in (loaded, unloaded):
-        sim = simulate(loaded, ComputedTorque(controller_model), reference, reference.q[0],
-                       reference.qd[0], steps)
+        sim = simulate(
+            loaded,
+            ComputedTorque(controller_model),
+            reference,
+            reference.q[0],
+            reference.qd[0],
+            steps,
+        )
         errors.append(sim.error[sim.t >= 1.0].max())
     assert errors[1] > 100 * errors[0]
 
@@ -151,33 +166,44 @@ def test_digging_force_enters_the_inverse_dynamics(loaded, move):
     down = np.array([0.0, -2000.0, 0.0])  # the soil pushes the tip down (frame I)
     dug = excavator.move_operation(loaded, tip_force=down)
     jac = excavator.kinematics.tip_jacobian(loaded.params, move.q)
-    np.testing.assert_allclose(dug.tau, move.tau - np.einsum("nik,i->nk", jac, down),
-                               rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(
+        dug.tau, move.tau - np.einsum("nik,i->nk", jac, down), rtol=1e-12, atol=1e-9
+    )
     assert (dug.force[:, 1] > move.force[:, 1]).all()  # the boom pushes harder
 
 
 def _write(path, header, rows):
-    path.write_text(",".join(header) + "\n"
-                    + "\n".join(",".join(repr(float(x)) for x in row) for row in rows) + "\n")
+    path.write_text(
+        ",".join(header)
+        + "\n"
+        + "\n".join(",".join(repr(float(x)) for x in row) for row in rows)
+        + "\n"
+    )
     return path
 
 
 def test_trajectory_files_reproduce_the_move_operation(capsys, move, tmp_path):
-    path = excavator.move_path(move.t)
+    path = excavator.kinematics.move_path(move.t)
     files = {
-        "point": _write(tmp_path / "point.csv", ["t", "x3", "y3", "z3", "pitch"],
-                        np.column_stack([move.t, path.p, np.full(len(move.t), -np.pi)])),
-        "joints": _write(tmp_path / "joints.csv", ["t", "q1", "q2", "q3", "q4"],
-                         np.column_stack([move.t, move.q])),
+        "point": _write(
+            tmp_path / "point.csv",
+            ["t", "x3", "y3", "z3", "pitch"],
+            np.column_stack([move.t, path.p, np.full(len(move.t), -np.pi)]),
+        ),
+        "joints": _write(
+            tmp_path / "joints.csv",
+            ["t", "q1", "q2", "q3", "q4"],
+            np.column_stack([move.t, move.q]),
+        ),
     }
     for name, file in files.items():
         assert main(["forces", "--trajectory", str(file), "--format", "csv"]) == 0, name
-        values = np.array(list(csv.reader(io.StringIO(capsys.readouterr().out)))[1:],
-                          dtype=float)
+        values = np.array(list(csv.reader(io.StringIO(capsys.readouterr().out)))[1:], dtype=float)
         forces = values[:, 21:25]
         # a cubic spline through 301 samples: exact up to its interpolation error
-        assert (np.abs(forces - move.force).max(axis=0)
-                < 2e-3 * np.abs(move.force).max(axis=0)).all(), name
+        assert (
+            np.abs(forces - move.force).max(axis=0) < 2e-3 * np.abs(move.force).max(axis=0)
+        ).all(), name
 
 
 def test_tip_force_column_in_a_trajectory_file(capsys, move, tmp_path):
@@ -186,28 +212,38 @@ def test_tip_force_column_in_a_trajectory_file(capsys, move, tmp_path):
     assert main(["forces", "--trajectory", str(file), "--format", "json"]) == 0
     with_file = np.array([r["force2"] for r in json.loads(capsys.readouterr().out)])
     plain = _write(tmp_path / "plain.csv", ["t", "q1", "q2", "q3", "q4"], rows[:, :5])
-    assert main(["forces", "--trajectory", str(plain), "--tip-force", "0,-2000,0",
-                 "--format", "json"]) == 0
+    assert (
+        main(["forces", "--trajectory", str(plain), "--tip-force", "0,-2000,0", "--format", "json"])
+        == 0
+    )
     with_option = np.array([r["force2"] for r in json.loads(capsys.readouterr().out)])
     np.testing.assert_allclose(with_file, with_option, rtol=1e-12)
 
 
 BAD_TRAJECTORIES = [
-    ("t,q1,q2,q3,q4\n0,0,0.5,-1.5,-2\n0.1,0,0.5,-1.5,-2\n0.1,0,0.5,-1.5,-2\n0.3,0,0.5,-1.5,-2\n",
-     "row 4: time 0.1 s does not increase"),
-    ("t,q1,q2,q3,q4\n0,0,0.5,-1.5,-2\n0.1,nan,0.5,-1.5,-2\n0.2,0,0.5,-1.5,-2\n0.3,0,0.5,-1.5,-2\n",
-     "row 3: nan is not finite"),
+    (
+        "t,q1,q2,q3,q4\n0,0,0.5,-1.5,-2\n0.1,0,0.5,-1.5,-2\n0.1,0,0.5,-1.5,-2\n0.3,0,0.5,-1.5,-2\n",
+        "row 4: time 0.1 s does not increase",
+    ),
+    (
+        "t,q1,q2,q3,q4\n0,0,0.5,-1.5,-2\n0.1,nan,0.5,-1.5,-2\n0.2,0,0.5,-1.5,-2\n0.3,0,0.5,-1.5,-2\n",
+        "row 3: nan is not finite",
+    ),
     ("t,q1,q2,q3,q4\n0,0,0.5,-1.5,-2\n0.1,0,0.5,-1.5,-2\n", "2 samples: a trajectory needs"),
-    ("t,x3,y3,z3,pitch\n0,2,0.76,0,-3.14159\n0.1,2,0.76,0,-3.14159\n0.2,5,0.76,0,-3.14159\n"
-     "0.3,2,0.76,0,-3.14159\n", "row 4: point 3 at"),
+    (
+        "t,x3,y3,z3,pitch\n0,2,0.76,0,-3.14159\n0.1,2,0.76,0,-3.14159\n0.2,5,0.76,0,-3.14159\n"
+        "0.3,2,0.76,0,-3.14159\n",
+        "row 4: point 3 at",
+    ),
     ("t,a,b\n0,1,2\n", "header must be t,x3,y3,z3,pitch or t,q1,q2,q3,q4"),
     ("t,q1,q2,q3,q4\n0,0,0.5,-1.5\n", "row 2: 4 values, the header has 5"),
     ("t,q1,q2,q3,q4\n0,zero,0.5,-1.5,-2\n", "row 2: 'zero' is not a number"),
 ]
 
 
-@pytest.mark.parametrize(("text", "message"), BAD_TRAJECTORIES,
-                         ids=[m for _, m in BAD_TRAJECTORIES])
+@pytest.mark.parametrize(
+    ("text", "message"), BAD_TRAJECTORIES, ids=[m for _, m in BAD_TRAJECTORIES]
+)
 def test_bad_trajectory_files_are_one_line(capsys, tmp_path, text, message):
     file = tmp_path / "bad.csv"
     file.write_text(text)
@@ -218,11 +254,39 @@ def test_bad_trajectory_files_are_one_line(capsys, tmp_path, text, message):
 
 def test_simulate_command(capsys, tmp_path):
     page = tmp_path / "sim.html"
-    assert main(["simulate", "--duration", "1.2", "--dt", "0.002", "--format", "csv",
-                 "--html", str(page)]) == 0
+    assert (
+        main(
+            [
+                "simulate",
+                "--duration",
+                "1.2",
+                "--dt",
+                "0.002",
+                "--format",
+                "csv",
+                "--html",
+                str(page),
+            ]
+        )
+        == 0
+    )
     rows = list(csv.reader(io.StringIO(capsys.readouterr().out)))
-    assert rows[0] == ["t", "q1", "q2", "q3", "q4", "qd1", "qd2", "qd3", "qd4", "force1",
-                       "force2", "force3", "force4", "error"]
+    assert rows[0] == [
+        "t",
+        "q1",
+        "q2",
+        "q3",
+        "q4",
+        "qd1",
+        "qd2",
+        "qd3",
+        "qd4",
+        "force1",
+        "force2",
+        "force3",
+        "force4",
+        "error",
+    ]
     values = np.array(rows[1:], dtype=float)
     assert len(values) == 601
     error = values[:, -1]

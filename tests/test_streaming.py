@@ -10,18 +10,25 @@ import numpy as np
 import pytest
 
 import excavator
-from excavator.budget import set_budget
-from excavator.capacity import envelope, envelope_extremes
-from excavator.operation import move_operation_chunks, sample_times
-from excavator.simulation import ComputedTorque, joined, move_reference, simulate, simulate_pieces
-from excavator.tables import Report, Totals, write_report, write_simulation
+from excavator.analysis.budget import set_budget
+from excavator.analysis.envelope import envelope, envelope_extremes
+from excavator.analysis.operation import move_operation_chunks, sample_times
+from excavator.analysis.simulation import (
+    ComputedTorque,
+    joined,
+    move_reference,
+    simulate,
+    simulate_pieces,
+)
+from excavator.io.tables import Report, Totals, write_report, write_simulation
 
 
 @pytest.mark.parametrize(("samples", "duration"), [(2, 3.0), (301, 3.0), (1000, 7.3)])
 def test_sample_times_are_linspace_piece_by_piece(samples, duration):
     whole = np.linspace(0.0, duration, samples)
-    pieces = np.concatenate([sample_times(samples, duration, a, min(a + 97, samples))
-                             for a in range(0, samples, 97)])
+    pieces = np.concatenate(
+        [sample_times(samples, duration, a, min(a + 97, samples)) for a in range(0, samples, 97)]
+    )
     assert (pieces == whole).all()  # bit for bit
 
 
@@ -30,8 +37,9 @@ def test_move_operation_in_pieces_equals_it_whole(loaded):
     pieces = list(move_operation_chunks(loaded, 1000, chunk=128))
     assert len(pieces) == 8
     for name in ("t", "q", "qd", "qdd", "tau", "length", "force"):
-        np.testing.assert_array_equal(np.concatenate([getattr(p, name) for p in pieces]),
-                                      getattr(whole, name))
+        np.testing.assert_array_equal(
+            np.concatenate([getattr(p, name) for p in pieces]), getattr(whole, name)
+        )
 
 
 def test_report_in_pieces_equals_it_whole(loaded):
@@ -40,18 +48,20 @@ def test_report_in_pieces_equals_it_whole(loaded):
     op = excavator.move_operation(loaded, 1000, tip_force=np.array([0.0, -9e3, 0.0]))
     report = Report.of(loaded.params, op)
     totals = Totals()
-    for piece in move_operation_chunks(loaded, 1000, tip_force=np.array([0.0, -9e3, 0.0]),
-                                       chunk=77):
+    for piece in move_operation_chunks(
+        loaded, 1000, tip_force=np.array([0.0, -9e3, 0.0]), chunk=77
+    ):
         totals.add(Report.of(loaded.params, piece))
     assert [v.__dict__ for v in totals.violations] == [
-        v.__dict__ for v in report.feasibility.violations(op.t)]
+        v.__dict__ for v in report.feasibility.violations(op.t)
+    ]
     assert totals.violations  # the tip force breaks a limit, so the merge is exercised
-    np.testing.assert_allclose(totals.delivered,
-                               np.trapezoid(np.maximum(report.duty.power, 0), op.t, axis=0),
-                               rtol=1e-12)
-    np.testing.assert_allclose(totals.returned,
-                               np.trapezoid(np.minimum(report.duty.power, 0), op.t, axis=0),
-                               rtol=1e-12)
+    np.testing.assert_allclose(
+        totals.delivered, np.trapezoid(np.maximum(report.duty.power, 0), op.t, axis=0), rtol=1e-12
+    )
+    np.testing.assert_allclose(
+        totals.returned, np.trapezoid(np.minimum(report.duty.power, 0), op.t, axis=0), rtol=1e-12
+    )
     for k, row in enumerate(totals.peak_rows()):
         assert row["push"] == (op.force[:, k].max() if op.force[:, k].max() > 0 else None)
 
@@ -60,8 +70,9 @@ def test_report_in_pieces_equals_it_whole(loaded):
 def test_written_report_does_not_depend_on_the_pieces(loaded, fmt):
     def text(chunk: int) -> str:
         out = io.StringIO()
-        write_report(out, loaded.params, move_operation_chunks(loaded, 500, chunk=chunk), fmt,
-                     "title")
+        write_report(
+            out, loaded.params, move_operation_chunks(loaded, 500, chunk=chunk), fmt, "title"
+        )
         return out.getvalue()
 
     whole = text(500)
@@ -89,8 +100,11 @@ def test_simulation_in_pieces_equals_it_whole(loaded):
     controller = ComputedTorque(loaded)
     start = reference.q[0] + np.radians(2)
     whole = simulate(loaded, controller, reference, start, reference.qd[0], steps)
-    pieces = list(simulate_pieces(loaded, controller, reference.piece, start,
-                                  reference.qd[0], steps, chunk=40))
+    pieces = list(
+        simulate_pieces(
+            loaded, controller, reference.piece, start, reference.qd[0], steps, chunk=40
+        )
+    )
     assert len(pieces) == 4
     together = joined(pieces)
     for name in ("t", "q", "qd", "force", "tau", "error"):
@@ -106,8 +120,9 @@ def test_written_simulation_does_not_depend_on_the_pieces(loaded):
 
     def text(chunk: int, fmt: str) -> str:
         out = io.StringIO()
-        pieces = simulate_pieces(loaded, controller, reference.piece, reference.q[0],
-                                 reference.qd[0], steps, chunk=chunk)
+        pieces = simulate_pieces(
+            loaded, controller, reference.piece, reference.q[0], reference.qd[0], steps, chunk=chunk
+        )
         write_simulation(out, pieces, fmt, dt, "title", lambda totals: f"{totals.late}")
         return out.getvalue()
 

@@ -8,15 +8,19 @@ import pinocchio as pin
 import pytest
 
 import excavator
-from excavator.kinematics import WORLD_FROM_PAPER
+from excavator.kinematics.frames import WORLD_FROM_PAPER
 
 yourdfpy = pytest.importorskip("yourdfpy")
 
 # Tables 1 and 2 of the paper: masses (kg), centre-of-mass distances and lengths (m).
 MASSES = {"base": 31.87, "boom": 175.48, "stick": 50.54, "bucket": 42.56}
 COM_DISTANCES = {"base": 0.12, "boom": 1.03, "stick": 0.35, "bucket": 0.29}
-JOINT_TO_JOINT = [("point_0", "point_1", 0.25), ("point_1", "point_2", 2.07),
-                  ("point_2", "point_3", 1.05), ("point_3", "point_4", 0.71)]
+JOINT_TO_JOINT = [
+    ("point_0", "point_1", 0.25),
+    ("point_1", "point_2", 2.07),
+    ("point_2", "point_3", 1.05),
+    ("point_3", "point_4", 0.71),
+]
 
 
 @pytest.fixture(scope="module")
@@ -50,8 +54,10 @@ def test_links_carry_table_2_masses_and_table_1_centres(robot):
 
 
 def test_boom_inertia_is_table_2(robot):
-    np.testing.assert_allclose(robot.link_map["boom"].inertial.inertia,
-                               [[6.81, -0.95, 0], [-0.95, 76.55, 0], [0, 0, 82.00]])
+    np.testing.assert_allclose(
+        robot.link_map["boom"].inertial.inertia,
+        [[6.81, -0.95, 0], [-0.95, 76.55, 0], [0, 0, 82.00]],
+    )
 
 
 def test_joint_to_joint_distances_are_table_1(robot, random_poses):
@@ -70,8 +76,9 @@ def test_yourdfpy_forward_kinematics_agrees_with_pinocchio(robot, loaded, random
         pin.framesForwardKinematics(model, data, q)
         for name in ["base", "boom", "stick", "bucket", "payload", "point_4"]:
             frame = data.oMf[model.getFrameId(name, pin.FrameType.BODY)]
-            np.testing.assert_allclose(robot.get_transform(name, "world"), frame.homogeneous,
-                                       atol=1e-12)
+            np.testing.assert_allclose(
+                robot.get_transform(name, "world"), frame.homogeneous, atol=1e-12
+            )
 
 
 def test_joints_are_the_papers_axes_with_labelled_limits(robot, params):
@@ -85,13 +92,14 @@ def test_joints_are_the_papers_axes_with_labelled_limits(robot, params):
 
 def test_world_is_z_up_and_frame_i_is_y_up(robot):
     robot.update_cfg(dict.fromkeys(["swing", "boom", "stick", "bucket"], 0.0))
-    np.testing.assert_allclose(robot.get_transform("inertial", "world")[:3, :3],
-                               WORLD_FROM_PAPER, atol=1e-15)
+    np.testing.assert_allclose(
+        robot.get_transform("inertial", "world")[:3, :3], WORLD_FROM_PAPER, atol=1e-15
+    )
 
 
 def test_payload_is_a_xacro_argument(params):
-    urdf = excavator.urdf_text(params, 0.0)
+    urdf = excavator.machine.urdf_text(params, 0.0)
     model = pin.buildModelFromXML(urdf)
     assert sum(i.mass for i in model.inertias) == pytest.approx(sum(MASSES.values()))
-    heavy = pin.buildModelFromXML(excavator.urdf_text(params, 250.0))
+    heavy = pin.buildModelFromXML(excavator.machine.urdf_text(params, 250.0))
     assert sum(i.mass for i in heavy.inertias) == pytest.approx(sum(MASSES.values()) + 250.0)

@@ -11,6 +11,7 @@ import urllib.request
 
 import numpy as np
 import pytest
+from chromium import chromium, screenshot  # examples/chromium.py: a test helper
 
 import excavator
 from excavator import viewer
@@ -42,26 +43,32 @@ def _ends(solid):
 
 
 def _world_pins(params, q):
-    return {k: v @ excavator.kinematics.WORLD_FROM_PAPER.T
-            for k, v in excavator.pin_points(params, q).items()}
+    return {
+        k: v @ excavator.kinematics.WORLD_FROM_PAPER.T
+        for k, v in excavator.hydraulics.pin_points(params, q).items()
+    }
 
 
 def test_barrel_and_rod_span_the_computed_length(scene, loaded, move):
     pins = _world_pins(loaded.params, move.q)
-    for k, name in enumerate(excavator.CYLINDERS):
+    for k, name in enumerate(excavator.hydraulics.CYLINDERS):
         barrel_start, barrel_end = _ends(_solid(scene, f"cylinders/{name}/barrel"))
         rod_start, rod_end = _ends(_solid(scene, f"cylinders/{name}/rod"))
-        np.testing.assert_allclose(np.linalg.norm(rod_end - barrel_start, axis=1),
-                                   move.length[:, k], atol=1e-12)
+        np.testing.assert_allclose(
+            np.linalg.norm(rod_end - barrel_start, axis=1), move.length[:, k], atol=1e-12
+        )
         cap, head = CYLINDER_ENDS[k]
         np.testing.assert_allclose(barrel_start, pins[cap], atol=1e-12)
         np.testing.assert_allclose(rod_end, pins[head], atol=1e-12)
         # the rod slides inside the barrel: they overlap and stay on one axis
-        assert (np.linalg.norm(rod_start - barrel_start, axis=1)
-                < np.linalg.norm(barrel_end - barrel_start, axis=1)).all()
+        assert (
+            np.linalg.norm(rod_start - barrel_start, axis=1)
+            < np.linalg.norm(barrel_end - barrel_start, axis=1)
+        ).all()
         axis = _solid(scene, f"cylinders/{name}/barrel").transforms[:, :3, 1]
         np.testing.assert_allclose(
-            _solid(scene, f"cylinders/{name}/rod").transforms[:, :3, 1], axis, atol=1e-12)
+            _solid(scene, f"cylinders/{name}/rod").transforms[:, :3, 1], axis, atol=1e-12
+        )
 
 
 def test_six_bar_links_close(scene):
@@ -74,12 +81,13 @@ def test_six_bar_links_close(scene):
 
 def test_barrel_colours_follow_force(scene, move):
     # the legend: red pushes, blue pulls, strength |F| / peak |F| of that cylinder
-    for k, name in enumerate(excavator.CYLINDERS):
+    for k, name in enumerate(excavator.hydraulics.CYLINDERS):
         colours = _solid(scene, f"cylinders/{name}/barrel").colours
         f = move.force[:, k]
         hue = np.where(f[:, None] > 0, viewer.PUSH_COLOUR, viewer.PULL_COLOUR)
-        strength = (np.linalg.norm(colours - viewer.ZERO_FORCE_COLOUR, axis=1)
-                    / np.linalg.norm(hue - viewer.ZERO_FORCE_COLOUR, axis=1))
+        strength = np.linalg.norm(colours - viewer.ZERO_FORCE_COLOUR, axis=1) / np.linalg.norm(
+            hue - viewer.ZERO_FORCE_COLOUR, axis=1
+        )
         np.testing.assert_allclose(strength, np.abs(f) / np.abs(f).max(), atol=1e-12)
         peak = int(np.argmax(np.abs(f)))
         np.testing.assert_allclose(colours[peak], hue[peak], atol=1e-12)
@@ -87,7 +95,7 @@ def test_barrel_colours_follow_force(scene, move):
 
 def test_bodies_follow_pinocchio(scene, loaded, move):
     stick = _solid(scene, "bodies/stick_0").transforms
-    origin = excavator.link_poses(loaded.params, move.q)["stick"][1]
+    origin = excavator.kinematics.link_poses(loaded.params, move.q)["stick"][1]
     world = origin @ excavator.kinematics.WORLD_FROM_PAPER.T
     # the stick's box is drawn from its joint along x: its centre moves with the stick
     assert np.linalg.norm(stick[:, :3, 3] - world, axis=1).std() < 1e-9
@@ -119,14 +127,14 @@ def _machine_yellow_pixels(png):
 
 
 def test_real_browser_plays_the_page(page, tmp_path):
-    if viewer.chromium() is None:
+    if chromium() is None:
         if os.environ.get("CI"):
             pytest.fail("chromium is missing in CI: .ci/run must install it")
         pytest.skip("no chromium on this machine")
     shots = []
     for ms in (400, 1400):
         png = tmp_path / f"frame-{ms}.png"
-        log = viewer.screenshot(page, png, at_ms=ms, size=(960, 540))
+        log = screenshot(page, png, at_ms=ms, size=(960, 540))
         assert "Uncaught" not in log, [line for line in log.splitlines() if "Uncaught" in line]
         rgb, yellow = _machine_yellow_pixels(png)
         assert yellow > 2000, f"machine not visible at {ms} ms: {yellow} yellow pixels"
@@ -136,8 +144,12 @@ def test_real_browser_plays_the_page(page, tmp_path):
 
 
 def test_live_viewer_listens_on_loopback_and_prints_url_on_stderr():
-    proc = subprocess.Popen([sys.executable, "-m", "excavator", "play", "--samples", "31"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "excavator", "play", "--samples", "31"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         deadline, line = time.monotonic() + 60, ""
         while "viewer at" not in line and time.monotonic() < deadline:

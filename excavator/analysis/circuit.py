@@ -1,0 +1,108 @@
+"""The hydraulic circuit beyond the paper: pressures, flows, power and feasibility.
+
+A cylinder pushes (F > 0) with its cap side, of area A_cap = pi D^2 / 4, and pulls with its
+rod side, of annulus area A_ann = pi (D^2 - d^2) / 4. The working side is the one that
+carries the force. Bores, rods, strokes, the relief pressure and the toggle threshold are
+assumptions of the parameter file, not the paper's.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from excavator.analysis.operation import Operation
+from excavator.hydraulics.cylinders import CYLINDERS
+from excavator.hydraulics.forces import areas, per_cylinder
+from excavator.machine.parameters import Parameters
+
+__all__ = ["Duty", "Feasibility", "Violation", "duty", "feasibility"]
+
+
+@dataclass(frozen=True)
+class Duty:
+    """Per sample, (N, 4): ``pressure`` on the working side (Pa, >= 0), ``flow`` of oil into
+    the working side (m^3/s; negative when the load drives oil out of it), ``power`` F dl/dt
+    (W; negative when the load drives the cylinder), and the working side's ``area`` (m^2)."""
+
+    pressure: np.ndarray
+    flow: np.ndarray
+    power: np.ndarray
+    area: np.ndarray
+
+
+def duty(params: Parameters, op: Operation) -> Duty:
+    """Pressures p = F / A_cap (pushing) or |F| / A_ann (pulling), flows Q = s A v with
+    s = +1 pushing and -1 pulling (v = dl/dt), and power P = F v."""
+    cap, annulus = areas(params)
+    pushing = op.force >= 0
+    area = np.where(pushing, cap, annulus)
+    sign = np.where(pushing, 1.0, -1.0)
+    return Duty(np.abs(op.force) / area, sign * area * op.rate, op.force * op.rate, area)
+
+
+@dataclass(frozen=True)
+class Violation:
+    """One cylinder breaking one limit: ``kind`` is "stroke", "relief" or "toggle"; it
+    starts at ``start`` (s) and is worst, by ``amount`` (m, Pa or m/rad), at ``worst`` (s)."""
+
+    kind: str
+    cylinder: str
+    start: float
+    worst: float
+    amount: float
+
+    def describe(self) -> str:
+        """One line: which cylinder, when and by how much."""
+        what = {
+            "stroke": ("outside its stroke", 1e3, "mm"),
+            "relief": ("above relief pressure", 1e-6, "MPa"),
+            "toggle": ("near toggle (|dl/dq| under the threshold)", 1e3, "mm/rad"),
+        }
+        text, scale, unit = what[self.kind]
+        return (
+            f"{self.cylinder} cylinder {text} from t = {self.start:.3f} s, by up to "
+            f"{self.amount * scale:.3g} {unit} at t = {self.worst:.3f} s"
+        )
+
+
+@dataclass(frozen=True)
+class Feasibility:
+    """Per sample, (N, 4): ``stroke`` how far the length is outside [min, max] (m, 0 inside),
+    ``relief`` how far the pressure is above relief (Pa, 0 below), ``toggle`` how far |dl/dq|
+    is under the toggle threshold (m/rad, 0 above)."""
+
+    stroke: np.ndarray
+    relief: np.ndarray
+    toggle: np.ndarray
+
+    def violations(self, t: np.ndarray) -> list[Violation]:
+        """Every cylinder and limit that is broken, with when and by how much."""
+        out = []
+        for kind in ("stroke", "relief", "toggle"):
+            excess = getattr(self, kind)
+            for k, cylinder in enumerate(CYLINDERS):
+                bad = excess[:, k] > 0
+                if bad.any():
+                    worst = int(np.argmax(excess[:, k]))
+                    out.append(
+                        Violation(
+                            kind,
+                            cylinder,
+                            float(t[int(np.argmax(bad))]),
+                            float(t[worst]),
+                            float(excess[worst, k]),
+                        )
+                    )
+        return out
+
+
+def feasibility(params: Parameters, op: Operation, load: Duty) -> Feasibility:
+    """Where the operation leaves a cylinder's stroke, exceeds the relief pressure, or brings
+    a cylinder near toggle (|dl/dq| below the parameter file's threshold)."""
+    low, high = per_cylinder(params, "min_length"), per_cylinder(params, "max_length")
+    stroke = np.maximum(low - op.length, 0) + np.maximum(op.length - high, 0)
+    relief = np.maximum(load.pressure - params.relief_pressure, 0)
+    toggle = np.maximum(params.toggle_threshold - np.abs(op.dl_dq), 0)
+    return Feasibility(stroke, relief, toggle)

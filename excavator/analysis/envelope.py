@@ -1,0 +1,138 @@
+"""The static force envelope: cylinder forces holding the arm still over a grid of poses."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import numpy as np
+
+from excavator.analysis.budget import require
+from excavator.dynamics.algorithms import inverse_dynamics
+from excavator.dynamics.model import ExcavatorModel
+from excavator.errors import ExcavatorError
+from excavator.hydraulics.cylinders import cylinder_lengths
+from excavator.hydraulics.forces import cylinder_forces
+
+__all__ = [
+    "BYTES_PER_POSE",
+    "POSES_PER_PIECE",
+    "Envelope",
+    "EnvelopeExtremes",
+    "envelope",
+    "envelope_extremes",
+]
+
+
+BYTES_PER_POSE = 1024
+"""Memory (bytes) one pose of a whole envelope takes at its peak: an estimate, rounded up."""
+
+
+POSES_PER_PIECE = 65536
+"""Poses per piece of a streamed envelope."""
+
+
+def static_forces(model: ExcavatorModel, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Cylinder forces (N) holding poses ``q`` still, and the length Jacobian (m/rad)."""
+    zero = np.zeros_like(q)
+    tau = inverse_dynamics(model, q, zero, zero)
+    _, dl_dq = cylinder_lengths(model.params, q)
+    return cylinder_forces(tau, dl_dq), dl_dq
+
+
+@dataclass(frozen=True)
+class Envelope:
+    """Static cylinder forces (N) over a grid of poses: ``q`` (M, 4) rad and ``force``
+    (M, 4). ``worst_push[k]`` and ``worst_pull[k]`` index the poses of cylinder k's largest
+    push and pull."""
+
+    q: np.ndarray
+    force: np.ndarray
+
+    @property
+    def worst_push(self) -> np.ndarray:
+        return np.argmax(self.force, axis=0)
+
+    @property
+    def worst_pull(self) -> np.ndarray:
+        return np.argmin(self.force, axis=0)
+
+
+def _axes(model: ExcavatorModel, points: int) -> list[np.ndarray]:
+    """The boom, stick and bucket angles (rad) of an envelope's grid, ``points`` each."""
+    if isinstance(points, bool) or not isinstance(points, (int, np.integer)) or points < 2:
+        raise ExcavatorError(f"an envelope needs at least 2 angles per joint, got {points}")
+    params = model.params
+    return [np.linspace(params.lower_limits[k], params.upper_limits[k], points) for k in (1, 2, 3)]
+
+
+def _grid(axes: list[np.ndarray], start: int, stop: int) -> np.ndarray:
+    """Poses ``start`` to ``stop`` (exclusive) of the grid, bucket angle fastest, swing 0."""
+    points = len(axes[0])
+    i, j, k = np.unravel_index(np.arange(start, stop), (points, points, points))
+    return np.column_stack([np.zeros(stop - start), axes[0][i], axes[1][j], axes[2][k]])
+
+
+def envelope(model: ExcavatorModel, points: int = 100) -> Envelope:
+    """Static forces, gravity and payload, at points^3 poses: boom, stick and bucket each over
+    ``points`` angles evenly spaced within their limits, the swing at 0. Gravity acts along
+    the swing axis, so the swing cylinder's static force is zero at every swing angle.
+
+    Every pose is kept, so the grid is checked against the memory budget first;
+    ``envelope_extremes`` streams any grid."""
+    axes = _axes(model, points)
+    require(points**3 * BYTES_PER_POSE, f"an envelope of {points}^3 poses")
+    q = _grid(axes, 0, points**3)
+    force, _ = static_forces(model, q)
+    return Envelope(q, force)
+
+
+@dataclass(frozen=True)
+class EnvelopeExtremes:
+    """What an envelope's report needs, without its poses: ``poses`` in the grid; per
+    cylinder k, the largest push ``push[k]`` (N) at pose ``push_q[k]`` (rad) and the most
+    negative pull ``pull[k]`` at ``pull_q[k]``; ``heat[i, j, k]``, the largest |F| over the
+    bucket angle at boom angle ``boom[i]`` and stick angle ``stick[j]`` (rad)."""
+
+    poses: int
+    push: np.ndarray
+    push_q: np.ndarray
+    pull: np.ndarray
+    pull_q: np.ndarray
+    heat: np.ndarray
+    boom: np.ndarray
+    stick: np.ndarray
+
+
+def _pieces(model: ExcavatorModel, axes: list[np.ndarray]) -> Iterator[tuple[np.ndarray, ...]]:
+    points = len(axes[0])
+    step = points * max(1, POSES_PER_PIECE // points)  # whole rows of bucket angles
+    for start in range(0, points**3, step):
+        q = _grid(axes, start, min(start + step, points**3))
+        yield q, static_forces(model, q)[0]
+
+
+def envelope_extremes(model: ExcavatorModel, points: int = 100) -> EnvelopeExtremes:
+    """The extremes of ``envelope(model, points)`` (the same forces at the same poses),
+    computed piece by piece: memory grows with points^2 (the heat map), not points^3."""
+    axes = _axes(model, points)
+    require(points**2 * 64, f"the heat map of an envelope of {points}^2 boom and stick angles")
+    push, pull = np.full(4, -np.inf), np.full(4, np.inf)
+    push_q, pull_q = np.zeros((4, 4)), np.zeros((4, 4))
+    heat = np.empty((points * points, 4))
+    row = 0
+    for q, force in _pieces(model, axes):
+        for best, at, pick, better in (
+            (push, push_q, np.argmax, np.greater),
+            (pull, pull_q, np.argmin, np.less),
+        ):
+            index = pick(force, axis=0)
+            value = force[index, range(4)]
+            wins = better(value, best)
+            best[wins], at[wins] = value[wins], q[index[wins]]
+        rows = np.abs(force).reshape(-1, points, 4).max(axis=1)
+        heat[row : row + len(rows)] = rows
+        row += len(rows)
+    return EnvelopeExtremes(
+        points**3, push, push_q, pull, pull_q, heat.reshape(points, points, 4), axes[0], axes[1]
+    )

@@ -1,0 +1,232 @@
+"""Trajectory files: your own operation, as a CSV of point-3 positions or of joint angles.
+
+Two forms, told apart by the header (SI units: s, m, rad; comma-separated, one header row):
+
+- ``t, x3, y3, z3, pitch``: point 3 in frame I and the bucket's pitch
+  theta2 + theta3 + theta4, through the inverse kinematics of eqs. 34-39;
+- ``t, q1, q2, q3, q4``: the joint angles.
+
+Either may add ``fx, fy, fz``: a force (N, frame I) on the machine at the tooth tip, such as
+the soil's when digging. The samples are interpolated by a cubic spline (not-a-knot), whose
+exact first and second derivatives give the rates: no finite differences of raw samples.
+
+A trajectory file is untrusted data (SECURITY.md): it is read up to MAX_FILE_BYTES, decoded
+as UTF-8 with or without a byte-order mark, and every value is checked against a range wide
+enough for any excavator (times within 10^6 s and at least MIN_STEP apart, lengths within
+100 m, angles within the joint limits, forces within 10^9 N) before any arithmetic runs.
+The operation is then computed and written in pieces (``trajectory_pieces``).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from excavator.analysis.budget import require
+from excavator.analysis.operation import STREAM_CHUNK, Operation, analyse
+from excavator.dynamics.model import ExcavatorModel
+from excavator.errors import ExcavatorError, SampleError
+from excavator.kinematics.inverse import check_limits, inverse_pose
+from excavator.kinematics.rates import pose_rates
+from excavator.machine.parameters import Parameters
+from excavator.machine.text import read_text, short
+
+__all__ = [
+    "MAX_FILE_BYTES",
+    "MIN_SAMPLES",
+    "MIN_STEP",
+    "TrajectoryFile",
+    "load_trajectory",
+    "trajectory_operation",
+    "trajectory_pieces",
+]
+
+MIN_SAMPLES = 4
+"""Fewest samples a trajectory file may hold: a not-a-knot cubic spline needs four."""
+MAX_FILE_BYTES = 256 << 20
+"""Largest trajectory file read (bytes): about 4 million rows of joint angles."""
+MIN_STEP = 1e-6
+"""Shortest time between two rows (s): the spline's rates would overflow below it."""
+BYTES_PER_ROW = 512
+"""Memory (bytes) per row of a loaded trajectory and its spline: an estimate, rounded up."""
+_RANGES = {
+    "t": 1e6,
+    "x3": 100.0,
+    "y3": 100.0,
+    "z3": 100.0,
+    "pitch": 100.0,
+    "q1": 100.0,
+    "q2": 100.0,
+    "q3": 100.0,
+    "q4": 100.0,
+    "fx": 1e9,
+    "fy": 1e9,
+    "fz": 1e9,
+}
+"""Largest magnitude of each column (s, m, rad, N) before anything is computed."""
+
+_FORMS = {"point": ("t", "x3", "y3", "z3", "pitch"), "joints": ("t", "q1", "q2", "q3", "q4")}
+_TIP = ("fx", "fy", "fz")
+
+
+@dataclass(frozen=True)
+class TrajectoryFile:
+    """A parsed trajectory file: its ``form`` ("point" or "joints"), times ``t`` (N,) in s,
+    ``values`` (N, 4) (x3, y3, z3, pitch or q1..q4) and ``tip_force`` (N, 3) or None."""
+
+    path: Path
+    form: str
+    t: np.ndarray
+    values: np.ndarray
+    tip_force: np.ndarray | None
+
+
+def load_trajectory(path: str | Path, params: Parameters | None = None) -> TrajectoryFile:
+    """Read and check a trajectory file; a bad one gets one line naming the file and row.
+
+    With ``params``, joint angles are checked against its joint limits."""
+    path = Path(path)
+    text = read_text(path, MAX_FILE_BYTES, "trajectory file", ExcavatorError)
+    require(
+        text.count("\n") * BYTES_PER_ROW, f"{path}: a trajectory of {text.count(chr(10)):,} rows"
+    )
+    reader = csv.reader(io.StringIO(text, newline=""))
+    header = [name.strip() for name in next(reader, [])]
+    if not header:
+        raise ExcavatorError(f"{path}: empty trajectory file")
+    form = _form(path, header)
+    data = _numbers(path, reader, header)
+    columns = {name: data[:, i] for i, name in enumerate(header)}
+    if len(data) < MIN_SAMPLES:
+        raise ExcavatorError(
+            f"{path}: {len(data)} samples: a trajectory needs at least {MIN_SAMPLES}"
+        )
+    t = columns["t"]
+    if (bad := np.diff(t) < MIN_STEP).any():
+        i = int(np.argmax(bad)) + 1
+        what = "does not increase" if t[i] <= t[i - 1] else f"is less than {MIN_STEP:g} s after"
+        raise ExcavatorError(
+            f"{path}: row {i + 2}: time {t[i]:g} s {what} (previous {t[i - 1]:g} s)"
+        )
+    tip = np.column_stack([columns[c] for c in _TIP]) if _TIP[0] in columns else None
+    values = np.column_stack([columns[c] for c in _FORMS[form][1:]])
+    if form == "joints" and params is not None:
+        try:
+            check_limits(params, values, strict=True)
+        except SampleError as error:
+            raise ExcavatorError(f"{path}: row {error.sample + 2}: {error.reason}") from None
+    return TrajectoryFile(path, form, t, values, tip)
+
+
+def _form(path: Path, header: list[str]) -> str:
+    names = set(header)
+    if len(names) != len(header):
+        raise ExcavatorError(f"{path}: a column name is repeated in the header")
+    tip = set(_TIP) & names
+    if tip and tip != set(_TIP):
+        raise ExcavatorError(f"{path}: tip force needs all of fx, fy, fz")
+    for form, columns in _FORMS.items():
+        if names - tip == set(columns):
+            return form
+    raise ExcavatorError(
+        f"{path}: header must be t,x3,y3,z3,pitch or t,q1,q2,q3,q4 "
+        f"(optionally with fx,fy,fz), got {short(','.join(header), False)}"
+    )
+
+
+def _numbers(path: Path, rows: Iterator[list[str]], header: list[str]) -> np.ndarray:
+    width, limits = len(header), [_RANGES[name] for name in header]
+    values: list[float] = []
+    for i, row in enumerate(rows):
+        if len(row) != width:
+            raise ExcavatorError(f"{path}: row {i + 2}: {len(row)} values, the header has {width}")
+        for text, name, limit in zip(row, header, limits, strict=True):
+            values.append(_value(path, i, text, name, limit))
+    return np.array(values, dtype=float).reshape(-1, width)
+
+
+def _value(path: Path, i: int, text: str, name: str, limit: float) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise ExcavatorError(
+            f"{path}: row {i + 2}: {short(text.strip())} is not a number"
+        ) from None
+    if not math.isfinite(value):
+        raise ExcavatorError(f"{path}: row {i + 2}: {short(text.strip(), False)} is not finite")
+    if abs(value) > limit:
+        raise ExcavatorError(
+            f"{path}: row {i + 2}: {name} = {value:g} is out of range "
+            f"(at most {limit:g} in magnitude)"
+        )
+    return value
+
+
+def trajectory_operation(
+    model: ExcavatorModel,
+    trajectory: TrajectoryFile,
+    method: str = "rnea",
+    tip_force: np.ndarray | None = None,
+) -> Operation:
+    """The operation of a trajectory file, at its own sample times. ``tip_force`` (3,), in N
+    in frame I, is added to the file's tip-force columns, if any."""
+    (op,) = trajectory_pieces(model, trajectory, method, tip_force, len(trajectory.t))
+    return op
+
+
+def trajectory_pieces(
+    model: ExcavatorModel,
+    trajectory: TrajectoryFile,
+    method: str = "rnea",
+    tip_force: np.ndarray | None = None,
+    chunk: int = STREAM_CHUNK,
+) -> Iterator[Operation]:
+    """``trajectory_operation`` in pieces of at most ``chunk`` samples, in time order."""
+    from scipy.interpolate import CubicSpline  # only for trajectory files
+
+    spline = CubicSpline(trajectory.t, trajectory.values, axis=0)
+    force = _tip(trajectory.tip_force, tip_force)
+    for start in range(0, len(trajectory.t), chunk):
+        t = trajectory.t[start : start + chunk]
+        piece = None if force is None or force.ndim == 1 else force[start : start + chunk]
+        try:
+            yield _piece(model, trajectory, spline, t, method, force if piece is None else piece)
+        except SampleError as error:
+            raise ExcavatorError(
+                f"{trajectory.path}: row {error.sample + start + 2}: {error.reason}"
+            ) from None
+
+
+def _piece(
+    model: ExcavatorModel,
+    trajectory: TrajectoryFile,
+    spline: object,
+    t: np.ndarray,
+    method: str,
+    force: np.ndarray | None,
+) -> Operation:
+    x, xd, xdd = spline(t), spline(t, 1), spline(t, 2)  # type: ignore[operator]
+    if trajectory.form == "joints":
+        q, qd, qdd = x, xd, xdd
+    else:
+        pose = inverse_pose(model.params, x[:, :3], x[:, 3])
+        q = pose.q
+        qd, qdd = pose_rates(model.params, pose, xd[:, :3], xdd[:, :3], xd[:, 3], xdd[:, 3])
+    op = analyse(model, t, q, qd, qdd, method, force)
+    if (bad := ~np.isfinite(op.force).all(axis=1)).any():
+        raise SampleError(
+            int(np.argmax(bad)), "the forces overflow: the rates between these rows are too large"
+        )
+    return op
+
+
+def _tip(from_file: np.ndarray | None, extra: np.ndarray | None) -> np.ndarray | None:
+    if from_file is None:
+        return extra
+    return from_file if extra is None else from_file + extra

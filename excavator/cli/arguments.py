@@ -1,0 +1,506 @@
+"""The command line: ``excavator COMMAND``, with argparse; the commands are in ``commands``.
+
+Data goes to stdout (or ``--output FILE``), messages to stderr. Every command keeps one
+contract (SECURITY.md):
+
+- exit 0 on success; 1 when ``--strict`` finds a broken limit, after the data is written;
+  2 for bad input (an unreadable, unwritable or full file or folder of the user's included),
+  with exactly one line on stderr; 70 for a bug of ours, with one line saying so and then
+  the traceback; 130, 143 and 129 on SIGINT (Ctrl-C), SIGTERM and SIGHUP, with one line;
+- all input is checked before the first byte of output, and a run that fails writes nothing:
+  its outputs are committed together at its end (``excavator.output``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import signal
+import sys
+import traceback
+import warnings
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from pathlib import Path
+from types import FrameType
+
+__all__ = ["main"]
+
+EXIT_BAD_INPUT = 2
+EXIT_INFEASIBLE = 1  # --strict: the data is written, and a limit is broken
+EXIT_BUG = 70  # EX_SOFTWARE of sysexits.h
+PAYLOADS = ("sae", "cece", "none")
+MAX_MASS, MAX_FORCE, MAX_DURATION = 1e6, 1e9, 1e6  # kg, N, s: wide enough for any excavator
+MIN_STEP = 1e-6  # s: a step below a microsecond is below any hydraulic time constant
+MAX_COUNT = 10**12  # samples, frames, angles: more is refused before any arithmetic
+_SIGNALS = (signal.SIGTERM, signal.SIGHUP)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports a usage error in one line."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        raise _UsageError(f"{self.prog}: error: {message}")
+
+
+class _UsageError(Exception):
+    pass
+
+
+class _Stopped(BaseException):
+    """A signal that ends the run (SIGTERM, SIGHUP): raised so that every ``finally`` runs,
+    outputs are discarded and child processes stop."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _number(check: Callable[[float], bool], what: str) -> Callable[[str], float]:
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+        if not (math.isfinite(value) and check(value)):
+            raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}")
+        return value
+
+    parse.__name__ = what
+    return parse
+
+
+def _numbers(count: int, parse: Callable[[str], float], what: str) -> Callable[[str], list]:
+    def parse_all(text: str) -> list[float]:
+        parts = text.split(",")
+        if len(parts) != count:
+            raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}")
+        return [parse(part) for part in parts]
+
+    parse_all.__name__ = what
+    return parse_all
+
+
+def _whole(minimum: int, maximum: int = MAX_COUNT) -> Callable[[str], int]:
+    def parse(text: str) -> int:
+        try:
+            value = int(text[:20]) if len(text) <= 20 else None
+        except ValueError:
+            value = None
+        if value is None:
+            raise argparse.ArgumentTypeError(f"{text[:40]!r} is not a whole number") from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"must be at least {minimum}, got {value}")
+        if value > maximum:
+            raise argparse.ArgumentTypeError(f"must be at most {maximum:g}, got {value}")
+        return value
+
+    parse.__name__ = f"whole number of at least {minimum}"
+    return parse
+
+
+def _memory_budget(text: str) -> int:
+    from excavator.analysis.budget import parse_size
+    from excavator.errors import ExcavatorError
+
+    try:
+        return parse_size(text)
+    except ExcavatorError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
+
+
+_positive = _number(lambda x: x > 0, "a positive number")
+_mass = _number(lambda x: 0 <= x <= MAX_MASS, f"a non-negative number of kg up to {MAX_MASS:g}")
+_density = _number(lambda x: 0 < x <= 1e5, "a positive number of kg/m^3 up to 1e5")
+_force = _number(lambda x: abs(x) <= MAX_FORCE, f"a number of N within ±{MAX_FORCE:g}")
+_duration = _number(
+    lambda x: 0 < x <= MAX_DURATION, f"a positive number of s up to {MAX_DURATION:g}"
+)
+_step = _number(lambda x: MIN_STEP <= x <= 1.0, f"a positive number of s from {MIN_STEP:g} to 1")
+_angle = _number(lambda x: abs(x) <= 360, "a number of degrees within ±360")
+_gain = _number(lambda x: 0 <= x <= 1e6, "a non-negative number up to 1e6")
+_speed = _number(lambda x: 0 < x <= 1e3, "a positive number up to 1000")
+_samples, _repeats = _whole(2), _whole(1, 1000)
+
+
+def _params(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--params", metavar="FILE", type=Path, help="parameter file (default: the paper's machine)"
+    )
+
+
+def _output(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--output", metavar="FILE", type=Path, help="write to FILE (atomically) instead of stdout"
+    )
+
+
+def _format(parser: argparse.ArgumentParser, *choices: str) -> None:
+    parser.add_argument(
+        "--format",
+        choices=choices,
+        default=choices[0],
+        help=f"output format (default: {choices[0]})",
+    )
+
+
+def _machine() -> argparse.ArgumentParser:
+    common = _Parser(add_help=False)
+    _params(common)
+    load = common.add_mutually_exclusive_group()
+    load.add_argument(
+        "--payload",
+        choices=PAYLOADS,
+        default="sae",
+        help="bucket load: SAE J296 or CECE heaped soil, or none (default: sae)",
+    )
+    load.add_argument(
+        "--payload-mass",
+        metavar="KG",
+        type=_mass,
+        help="payload mass in kg, instead of a rated load",
+    )
+    common.add_argument(
+        "--soil-density",
+        metavar="KG_M3",
+        type=_density,
+        help="soil density for the rated load (default: the file's, 1200)",
+    )
+    return common
+
+
+def _forces(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--samples",
+        metavar="N",
+        type=_samples,
+        default=301,
+        help="samples from 0 to the duration, both ends included (default: 301)",
+    )
+    parser.add_argument(
+        "--duration",
+        metavar="S",
+        type=_duration,
+        default=3.0,
+        help="duration in s (default: 3, one period of the path)",
+    )
+    _format(parser, "table", "csv", "json", "markdown")
+    parser.add_argument(
+        "--trajectory",
+        metavar="FILE",
+        type=Path,
+        help="your own operation instead of the move: a CSV of t,x3,y3,z3,pitch "
+        "or t,q1,q2,q3,q4 (SI), optionally with fx,fy,fz",
+    )
+    parser.add_argument(
+        "--tip-force",
+        metavar="FX,FY,FZ",
+        default=None,
+        type=_numbers(3, _force, "three forces FX,FY,FZ in N"),
+        help="force on the machine at the tooth tip, N in frame I (y up)",
+    )
+    parser.add_argument(
+        "--strict",
+        action="store_true",
+        help="exit 1 if a cylinder leaves its stroke, exceeds relief pressure "
+        "or nears toggle (the table is written all the same)",
+    )
+    from excavator.dynamics.algorithms import METHODS  # imports Pinocchio: inside main's handlers
+
+    parser.add_argument(
+        "--method",
+        choices=METHODS,
+        default="rnea",
+        help="inverse dynamics: Pinocchio's RNEA, or the paper's Lagrange, "
+        "Gibbs-Appell/Kane or virtual work (default: rnea)",
+    )
+    _output(parser)
+
+
+def _payload(parser: argparse.ArgumentParser) -> None:
+    _params(parser)
+    parser.add_argument(
+        "--standard",
+        choices=("sae", "cece"),
+        default="sae",
+        help="SAE J296 (1:1 repose) or CECE (1:2 repose) (default: sae)",
+    )
+    parser.add_argument(
+        "--soil-density",
+        metavar="KG_M3",
+        type=_density,
+        help="soil density (default: the file's, 1200 kg/m^3)",
+    )
+    _format(parser, "table", "json")
+    _output(parser)
+
+
+def _bench(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--samples",
+        metavar="N",
+        type=_samples,
+        default=2000,
+        help="states of the move operation for the formulations (default: 2000)",
+    )
+    parser.add_argument(
+        "--pipeline-samples",
+        metavar="N",
+        type=_samples,
+        default=200_000,
+        help="samples for the whole pipeline (default: 200000)",
+    )
+    parser.add_argument(
+        "--repeats",
+        metavar="R",
+        type=_repeats,
+        default=7,
+        help="repeats; each figure is their median (default: 7)",
+    )
+    _format(parser, "table", "markdown")
+    _output(parser)
+
+
+def _digging(parser: argparse.ArgumentParser) -> None:
+    _params(parser)
+    parser.add_argument(
+        "--samples",
+        metavar="N",
+        type=_samples,
+        default=181,
+        help="joint angles per curve (default: 181)",
+    )
+    _format(parser, "table", "json")
+    _output(parser)
+
+
+def _lift(parser: argparse.ArgumentParser) -> None:
+    _params(parser)
+    _format(parser, "table", "json")
+    _output(parser)
+
+
+def _envelope(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--grid",
+        metavar="N",
+        type=_samples,
+        default=100,
+        help="angles per joint for boom, stick and bucket: N^3 poses (default: 100)",
+    )
+    _format(parser, "table", "json")
+    parser.add_argument(
+        "--plot",
+        metavar="PNG",
+        type=Path,
+        help="also write a heat map (needs matplotlib: the [plot] extra)",
+    )
+    _output(parser)
+
+
+def _params_and_payload(parser: argparse.ArgumentParser) -> None:
+    _params(parser)
+    parser.add_argument(
+        "--payload", choices=PAYLOADS, default="sae", help="bucket load (default: sae)"
+    )
+
+
+def _plot(parser: argparse.ArgumentParser) -> None:
+    _params_and_payload(parser)
+    parser.add_argument(
+        "--output",
+        dest="folder",
+        metavar="DIR",
+        type=Path,
+        required=True,
+        help="folder for the PNGs",
+    )
+
+
+def _simulate(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--controller-payload",
+        choices=PAYLOADS,
+        help="payload the controller's model assumes (default: the plant's)",
+    )
+    parser.add_argument(
+        "--gains",
+        metavar="KP,KD",
+        default=[400.0, 40.0],
+        type=_numbers(2, _gain, "two gains KP,KD"),
+        help="PD gains on every joint, 1/s^2 and 1/s (default: 400,40)",
+    )
+    parser.add_argument(
+        "--perturb",
+        metavar="DEG",
+        type=_angle,
+        default=2.0,
+        help="start each joint this far off the path (default: 2)",
+    )
+    parser.add_argument(
+        "--duration", metavar="S", type=_duration, default=3.0, help="simulated time (default: 3)"
+    )
+    parser.add_argument(
+        "--dt",
+        metavar="S",
+        type=_step,
+        default=1e-3,
+        help="control and integration step (default: 0.001)",
+    )
+    parser.add_argument(
+        "--integrator",
+        choices=("rk4", "euler"),
+        default="rk4",
+        help="RK4, or semi-implicit Euler for long runs (default: rk4)",
+    )
+    _format(parser, "table", "csv", "json", "markdown")
+    parser.add_argument(
+        "--html",
+        metavar="FILE",
+        type=Path,
+        help="also write a playback page of the simulated motion",
+    )
+    _output(parser)
+
+
+def _play(parser: argparse.ArgumentParser) -> None:
+    _params_and_payload(parser)
+    parser.add_argument(
+        "--samples",
+        metavar="N",
+        type=_samples,
+        default=301,
+        help="frames over one period (default: 301)",
+    )
+    parser.add_argument(
+        "--speed",
+        metavar="X",
+        type=_speed,
+        default=1.0,
+        help="playback speed, 1 = real time (default: 1)",
+    )
+    parser.add_argument("--open", action="store_true", help="open the viewer in a browser")
+    parser.add_argument(
+        "--html",
+        metavar="FILE",
+        type=Path,
+        help="write a self-contained page (no server, no network) instead",
+    )
+
+
+# name: (help, takes the machine options, adds its own arguments)
+_SUBCOMMANDS: dict[str, tuple[str, bool, Callable[[argparse.ArgumentParser], None]]] = {
+    "forces": ("cylinder-force table of the loaded move operation", True, _forces),
+    "urdf": ("the URDF used for the forces", True, _output),
+    "payload": ("rated bucket load (eqs. 30-31)", False, _payload),
+    "play": ("play the loaded move operation in the browser (meshcat)", False, _play),
+    "simulate": ("track the move operation under cylinder forces (ABA)", True, _simulate),
+    "digging-forces": ("bucket breakout and arm tear-out, ISO 6015 style", False, _digging),
+    "lift-chart": ("hydraulic lift capacity, ISO 10567 style", False, _lift),
+    "envelope": ("static cylinder forces over the workspace, worst poses", True, _envelope),
+    "plot": (
+        "PNGs of the paper's Figures 6-8, pressures and digging forces (needs the [plot] extra)",
+        False,
+        _plot,
+    ),
+    "bench": ("benchmark the formulations, pipeline and start-up", False, _bench),
+}
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="excavator",
+        description=(
+            "Dynamics of a mini hydraulic excavator's manipulator: joint torques by RNEA and "
+            "hydraulic cylinder forces for the loaded move operation, and what follows from them."
+        ),
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    machine, budget = _machine(), _Parser(add_help=False)
+    budget.add_argument(
+        "--memory-budget",
+        metavar="SIZE",
+        type=_memory_budget,
+        help="refuse runs that would need more memory, such as 512M or 4G "
+        "(default: EXCAVATOR_MEMORY_BUDGET, else 2G)",
+    )
+    for name, (text, with_machine, arguments) in _SUBCOMMANDS.items():
+        parents = [machine, budget] if with_machine else [budget]
+        arguments(sub.add_parser(name, help=text, parents=parents))
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status (module docstring)."""
+    with _signals():
+        try:
+            return _run(argv)
+        except _UsageError as error:
+            print(error, file=sys.stderr)
+            return EXIT_BAD_INPUT
+        except BrokenPipeError:  # the reader (head, less) stopped early: not an error
+            sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - silences the flush at exit
+            return 0
+        except KeyboardInterrupt:
+            print("excavator: interrupted", file=sys.stderr)
+            return 128 + signal.SIGINT
+        except _Stopped as stop:
+            print(f"excavator: stopped by {signal.Signals(stop.signum).name}", file=sys.stderr)
+            return 128 + stop.signum
+        except Exception as error:
+            from excavator.errors import ExcavatorError
+
+            if isinstance(error, (ExcavatorError, OSError)):
+                print(f"excavator: error: {_one_line(error)}", file=sys.stderr)
+                return EXIT_BAD_INPUT
+            print(
+                "excavator: internal error: this is a bug in excavator, please report it "
+                "with the traceback below",
+                file=sys.stderr,
+            )
+            traceback.print_exc()
+            return EXIT_BUG
+
+
+def _run(argv: Sequence[str] | None) -> int:
+    args = _parser().parse_args(argv)
+    from excavator.analysis.budget import set_budget
+    from excavator.cli.commands import COMMANDS
+    from excavator.io.output import Outputs
+
+    set_budget(args.memory_budget)
+    try:
+        with warnings.catch_warnings(), Outputs(f"excavator {args.command}") as outputs:
+            # NumPy's overflow warnings would add lines: results are checked to be finite.
+            warnings.simplefilter("ignore", RuntimeWarning)
+            failures = COMMANDS[args.command](args, outputs)
+    finally:
+        set_budget(None)
+    for line in failures:
+        print(f"excavator {args.command}: {line}", file=sys.stderr)
+    return EXIT_INFEASIBLE if failures else 0
+
+
+@contextmanager
+def _signals() -> Iterator[None]:
+    """SIGTERM and SIGHUP raise _Stopped while the run lasts (in the main thread only)."""
+
+    def stop(signum: int, _frame: FrameType | None) -> None:
+        raise _Stopped(signum)
+
+    try:
+        previous = {signum: signal.signal(signum, stop) for signum in _SIGNALS}
+    except ValueError:  # not the main thread: leave signals to the caller
+        previous = {}
+    try:
+        yield
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+
+
+def _one_line(error: BaseException) -> str:
+    if isinstance(error, OSError) and error.filename:
+        return f"{error.filename}: {error.strerror}"
+    return " ".join(str(error).split())

@@ -1,0 +1,211 @@
+"""Benchmark: the cost of each formulation, of the whole pipeline and of start-up.
+
+Every figure is the median of repeats, and is set against a baseline timed in turn with it
+in the same run, since the machine may be shared and noisy: a plain Python loop of
+``pin.rnea`` over the same states, or ``python -c "import pinocchio"`` for start-up. This is
+a benchmark, not a test: it asserts nothing.
+"""
+
+from __future__ import annotations
+
+import statistics
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from excavator.analysis.operation import Operation, move_operation
+from excavator.dynamics.algorithms import formulation_chain, inverse_dynamics
+from excavator.dynamics.formulations import FORMULATIONS
+from excavator.dynamics.model import ExcavatorModel
+
+__all__ = ["Row", "baselines_note", "benchmark", "format_rows"]
+
+LOOP_SAMPLES = 200
+"""States for the per-sample loops of the formulations (they are slow in Python)."""
+
+
+@dataclass(frozen=True)
+class Row:
+    """One measurement of ``count`` items: the medians of ``seconds`` and of the same run's
+    ``baseline`` seconds, and ``ratio``, the median of the paired ratios: candidate and
+    baseline are timed in turn, so that a noisy spell slows both of a pair."""
+
+    section: str
+    name: str
+    count: int
+    seconds: float
+    baseline: float
+    ratio: float
+
+    @property
+    def per_item_us(self) -> float:
+        return 1e6 * self.seconds / self.count
+
+
+def _seconds(run: Callable[[], object]) -> float:
+    start = time.perf_counter()
+    run()
+    return time.perf_counter() - start
+
+
+def _paired(
+    section: str,
+    name: str,
+    count: int,
+    run: Callable[[], object],
+    baseline: Callable[[], object],
+    repeats: int,
+    scale: float = 1.0,
+) -> Row:
+    """Time ``run`` and ``baseline`` in turn, ``repeats`` times; ``scale`` converts the
+    baseline's time to ``count`` items when it runs over another number."""
+    pairs = [(_seconds(run), scale * _seconds(baseline)) for _ in range(repeats)]
+    ours, theirs = zip(*pairs, strict=True)
+    return Row(
+        section,
+        name,
+        count,
+        statistics.median(ours),
+        statistics.median(theirs),
+        statistics.median(a / b for a, b in pairs),
+    )
+
+
+def _rnea_loop(model: ExcavatorModel, op: Operation, count: int) -> Callable[[], None]:
+    """The baseline: ``pin.rnea`` state by state, on C-ordered copies (its best layout)."""
+    m, d = model.model, model.data
+    q, qd, qdd = (np.ascontiguousarray(x[:count]) for x in (op.q, op.qd, op.qdd))
+
+    def run() -> None:
+        for i in range(count):
+            pin.rnea(m, d, q[i], qd[i], qdd[i])
+
+    return run
+
+
+def _formulation_rows(model: ExcavatorModel, op: Operation, repeats: int) -> list[Row]:
+    n, section = len(op.t), "per sample"
+    loop = _rnea_loop(model, op, n)
+    rows = [
+        _paired(section, "pin.rnea, plain Python loop (baseline)", n, loop, loop, repeats),
+        _paired(
+            section,
+            "pin.rneaInParallel, whole batch",
+            n,
+            lambda: inverse_dynamics(model, op.q, op.qd, op.qdd),
+            loop,
+            repeats,
+        ),
+    ]
+    chain, points = formulation_chain(model)
+    m = min(n, LOOP_SAMPLES)
+    one_by_one = [(op.q[i : i + 1], op.qd[i : i + 1], op.qdd[i : i + 1]) for i in range(m)]
+    for name, f in FORMULATIONS.items():
+        rows.append(
+            _paired(
+                section,
+                f"{name}, vectorised over the batch",
+                n,
+                lambda f=f: f(chain, op.q, op.qd, op.qdd, points),
+                loop,
+                repeats,
+            )
+        )
+        rows.append(
+            _paired(
+                section,
+                f"{name}, one sample per call",
+                m,
+                lambda f=f: [f(chain, *s, points) for s in one_by_one],
+                loop,
+                repeats,
+                scale=m / n,
+            )
+        )
+    return rows
+
+
+def _pipeline_row(model: ExcavatorModel, samples: int, repeats: int) -> Row:
+    op = move_operation(model, samples)
+    return _paired(
+        "pipeline",
+        "move_operation: path, IK, rates, RNEA, hydraulics",
+        samples,
+        lambda: move_operation(model, samples),
+        _rnea_loop(model, op, samples),
+        repeats,
+    )
+
+
+def _startup_row(repeats: int) -> Row:
+    def process(*args: str) -> Callable[[], None]:
+        return lambda: subprocess.run(
+            [sys.executable, *args], stdout=subprocess.DEVNULL, check=True
+        )
+
+    return _paired(
+        "start-up",
+        "excavator forces, whole process",
+        1,
+        process("-m", "excavator", "forces"),
+        process("-c", "import pinocchio"),
+        repeats,
+    )
+
+
+def benchmark(
+    model: ExcavatorModel, samples: int = 2000, pipeline_samples: int = 200_000, repeats: int = 7
+) -> list[Row]:
+    """Measure the formulations over ``samples`` states of the move operation, the pipeline
+    over ``pipeline_samples``, and the start-up of ``excavator forces``."""
+    op = move_operation(model, samples)
+    return [
+        *_formulation_rows(model, op, repeats),
+        _pipeline_row(model, pipeline_samples, repeats),
+        _startup_row(repeats),
+    ]
+
+
+def format_rows(rows: list[Row], markdown: bool = False) -> str:
+    """The measurements as a table: per-item cost and ratio to the same run's baseline."""
+    header = ["section", "what", "items", "median [s]", "per item [us]", "x baseline"]
+    body = [
+        [
+            r.section,
+            r.name,
+            str(r.count),
+            f"{r.seconds:.4f}",
+            f"{r.per_item_us:.2f}",
+            f"{r.ratio:.2f}",
+        ]
+        for r in rows
+    ]
+    if markdown:
+        lines = ["| " + " | ".join(header) + " |", "|---|---|---:|---:|---:|---:|"]
+        return "\n".join(lines + ["| " + " | ".join(r) + " |" for r in body]) + "\n"
+    widths = [max(len(row[i]) for row in [header, *body]) for i in range(len(header))]
+    return (
+        "\n".join(
+            "  ".join(
+                c.ljust(w) if i < 2 else c.rjust(w)
+                for i, (c, w) in enumerate(zip(row, widths, strict=True))
+            )
+            for row in [header, *body]
+        )
+        + "\n"
+    )
+
+
+def baselines_note(rows: list[Row]) -> str:
+    """What each section's baseline is."""
+    return (
+        "Baselines, timed in turn with each row: per sample and pipeline, a plain Python "
+        "loop of pin.rnea over the same states; start-up, python -c 'import pinocchio'.\n"
+        "Medians of the repeats; x baseline is the median of the paired ratios. "
+        f"numpy {np.__version__}, pinocchio {pin.__version__}.\n"
+    )

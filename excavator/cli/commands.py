@@ -1,0 +1,376 @@
+"""The commands of the command line, one function each: ``args`` and the run's outputs in,
+the ``--strict`` failures out.
+
+Each imports what it needs when it runs, so that ``excavator forces`` loads neither the
+viewer, nor matplotlib, nor the formulations. A command writes its data to
+``outputs.open(args.output)`` (stdout by default) and its side files through the same
+``outputs``, which commits them all when the command returns, or none if it raises. It
+returns the lines that make the run fail after the data is written (``--strict``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from collections.abc import Callable, Sequence
+
+from excavator.errors import ExcavatorError
+from excavator.io.output import Outputs
+
+__all__ = ["COMMANDS"]
+
+Failures = Sequence[str]
+
+
+def _load(args: argparse.Namespace) -> str | float:
+    """The payload the machine options ask for: a rated heap, or --payload-mass."""
+    return args.payload if args.payload_mass is None else args.payload_mass
+
+
+def _model(args: argparse.Namespace):
+    from excavator.dynamics.model import load_model
+
+    return load_model(args.params, _load(args), args.soil_density)
+
+
+def _text(outputs: Outputs, args: argparse.Namespace, text: str) -> Failures:
+    """Write a command's whole ``text`` to its output: nothing fails afterwards."""
+    outputs.open(args.output).write(text)
+    return ()
+
+
+def forces(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    import numpy as np
+
+    from excavator.analysis.operation import move_operation_chunks
+    from excavator.io.tables import write_report
+
+    model = _model(args)
+    method = "" if args.method == "rnea" else f", method {args.method}"
+    tip = None if args.tip_force is None else np.array(args.tip_force)
+    if args.trajectory is None:
+        pieces = move_operation_chunks(model, args.samples, args.duration, args.method, tip)
+        what = f"Loaded move operation (eq. 33): {args.samples} samples over {args.duration:g} s"
+    else:
+        from excavator.analysis.trajectory import load_trajectory, trajectory_pieces
+
+        trajectory = load_trajectory(args.trajectory, model.params)
+        pieces = trajectory_pieces(model, trajectory, args.method, tip)
+        what = f"Trajectory {args.trajectory.name}: {len(trajectory.t)} samples"
+    extra = "" if tip is None else f", tip force {args.tip_force} N"
+    title = f"{what}, payload {model.payload_mass:.2f} kg, {model.params.path.name}{method}{extra}"
+    totals = write_report(outputs.open(args.output), model.params, pieces, args.format, title)
+    return [f"infeasible: {v.describe()}" for v in totals.violations] if args.strict else []
+
+
+def digging_forces(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    import json
+
+    from excavator.analysis.digging import digging_forces
+    from excavator.machine.parameters import load_parameters
+
+    params = load_parameters(args.params)
+    forces = digging_forces(params, args.samples)
+    if args.format == "json":
+        return _text(outputs, args, json.dumps(forces.as_dict(), indent=1) + "\n")
+    summary = forces.as_dict()
+    lines = [
+        f"Digging forces at relief pressure {params.relief_pressure / 1e6:g} MPa "
+        "(ISO 6015 style, force at the tooth tip)",
+        f"  bucket breakout  {forces.bucket_breakout / 1e3:7.2f} kN at bucket angle "
+        f"{summary['bucket_breakout_angle']:.1f} deg",
+        f"  arm tear-out     {forces.arm_tearout / 1e3:7.2f} kN at stick angle "
+        f"{summary['arm_tearout_angle']:.1f} deg (bucket in line with the stick)",
+        "",
+        "bucket θ4 [deg]  breakout [kN]    stick θ3 [deg]  tear-out [kN]",
+    ]
+    step = max(1, len(forces.bucket_angle) // 12)
+    for i in range(0, len(forces.bucket_angle), step):
+        lines.append(
+            f"{math.degrees(forces.bucket_angle[i]):15.1f}  "
+            f"{forces.breakout[i] / 1e3:13.2f}    "
+            f"{math.degrees(forces.stick_angle[i]):14.1f}  "
+            f"{forces.tearout[i] / 1e3:13.2f}"
+        )
+    return _text(outputs, args, "\n".join(lines) + "\n")
+
+
+def lift_chart(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    import json
+
+    import numpy as np
+
+    from excavator.analysis.lift_chart import lift_chart
+    from excavator.dynamics.model import load_model
+
+    chart = lift_chart(
+        load_model(args.params, "none"), np.arange(1.0, 3.01, 0.25), np.arange(2.0, -1.51, -0.25)
+    )
+    if args.format == "json":
+        return _text(
+            outputs,
+            args,
+            json.dumps(
+                {
+                    "reach": chart.reach.tolist(),
+                    "height": chart.height.tolist(),
+                    "capacity": [
+                        [None if np.isnan(x) else float(x) for x in row] for row in chart.capacity
+                    ],
+                    "limit": chart.limit.tolist(),
+                },
+                indent=1,
+            )
+            + "\n",
+        )
+    header = "height \\ reach [m] " + "".join(f"{r:7.2f}" for r in chart.reach)
+    rows = [
+        f"{h:18.2f} " + "".join("      -" if np.isnan(x) else f"{x:7.0f}" for x in row)
+        for h, row in zip(chart.height, chart.capacity, strict=True)
+    ]
+    return _text(
+        outputs,
+        args,
+        (
+            "Hydraulic lift capacity (kg) at the bucket pin, over the front, boom and stick "
+            "cylinders at relief pressure.\nHeight and reach of the pin from the swing pin; "
+            "- where the pin cannot go. Tipping is NOT included: the paper gives no\n"
+            "undercarriage mass. ISO 10567 rates 87 % of the hydraulic capacity (and 75 % of "
+            "the tipping load).\n\n" + "\n".join([header, *rows]) + "\n"
+        ),
+    )
+
+
+def envelope(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    import json
+
+    from excavator.analysis.envelope import envelope_extremes
+    from excavator.hydraulics.cylinders import CYLINDERS
+
+    model = _model(args)
+    out = outputs.open(args.output)
+    plot = None if args.plot is None else outputs.open(args.plot, binary=True)
+    result = envelope_extremes(model, args.grid)
+    if plot is not None:
+        from excavator.io.plots import plot_envelope
+
+        plot_envelope(result, plot)
+    rows = []
+    for k, name in enumerate(CYLINDERS[1:], start=1):
+        for kind, force, q in (
+            ("push", result.push[k], result.push_q[k]),
+            ("pull", result.pull[k], result.pull_q[k]),
+        ):
+            if (force > 0) == (kind == "push") and force != 0:
+                rows.append(
+                    {
+                        "cylinder": name,
+                        "kind": kind,
+                        "force": float(force),
+                        "q": [math.degrees(x) for x in q],
+                    }
+                )
+    if args.format == "json":
+        out.write(json.dumps({"poses": result.poses, "worst": rows}, indent=1) + "\n")
+        return ()
+    lines = [
+        f"Static cylinder forces (gravity and payload {model.payload_mass:.2f} kg) over "
+        f"{result.poses} poses within the joint limits, swing at 0 (gravity is along the "
+        "swing axis: the swing cylinder carries no static force)",
+        "",
+        "cylinder  worst      F [kN]   θ2 [deg]  θ3 [deg]  θ4 [deg]",
+    ]
+    lines += [
+        f"{r['cylinder']:8}  {r['kind']:5}  {r['force'] / 1e3:9.3f}  "
+        f"{r['q'][1]:9.2f} {r['q'][2]:9.2f} {r['q'][3]:9.2f}"
+        for r in rows
+    ]
+    out.write("\n".join(lines) + "\n")
+    return ()
+
+
+def _summary(started: float) -> Callable[..., str]:
+    import time
+
+    def summary(totals) -> str:  # type: ignore[no-untyped-def]
+        wall = max(time.perf_counter() - started, 1e-9)
+        late = "" if totals.late is None else f"{1e3 * totals.late:.4f} mm at most after 1 s, "
+        return (
+            f"point-3 error: {1e3 * totals.start:.2f} mm at start, {late}"
+            f"{1e3 * totals.end:.4f} mm at the end. Simulated {totals.t:g} s in "
+            f"{wall:.2f} s ({totals.t / wall:.2f} simulated seconds per wall second)."
+        )
+
+    return summary
+
+
+def simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    import time
+    from functools import partial
+
+    import numpy as np
+
+    from excavator.analysis.budget import require
+    from excavator.analysis.simulation import BYTES_PER_STEP, ComputedTorque, simulate_pieces
+    from excavator.dynamics.model import load_model
+    from excavator.io.tables import write_simulation
+
+    steps = round(args.duration / args.dt)
+    if steps < 1:
+        raise ExcavatorError(f"--dt {args.dt:g} s is longer than --duration {args.duration:g} s")
+    if args.html is not None:
+        require(steps * BYTES_PER_STEP, f"a playback page of {steps} steps")
+    plant = _model(args)
+    controller_payload = args.controller_payload or _load(args)
+    controller = ComputedTorque(
+        load_model(plant.params, controller_payload, args.soil_density), *args.gains
+    )
+    out = outputs.open(args.output)
+    html = None if args.html is None else outputs.open(args.html)
+    reference = partial(_reference, plant.params, args.dt, steps)
+    start = reference(0, 1)
+    pieces = simulate_pieces(
+        plant,
+        controller,
+        reference,
+        start.q[0] + np.radians(args.perturb),
+        start.qd[0],
+        steps,
+        args.integrator,
+    )
+    kept: list = []
+    if html is not None:
+        pieces = _kept(pieces, kept)
+    title = (
+        f"Simulated move operation: plant payload {plant.payload_mass:.2f} kg, controller "
+        f"payload {controller.model.payload_mass:.2f} kg, gains {args.gains[0]:g},"
+        f"{args.gains[1]:g}, start {args.perturb:g} deg off, dt {args.dt:g} s, "
+        f"{args.integrator}"
+    )
+    write_simulation(out, pieces, args.format, args.dt, title, _summary(time.perf_counter()))
+    if html is not None:
+        from excavator.analysis.simulation import joined
+        from excavator.viewer.page import write_page
+
+        write_page(plant, joined(kept).operation(), html, title="excavator: simulated move")
+    return ()
+
+
+def _reference(params, dt: float, steps: int, start: int, stop: int):  # type: ignore[no-untyped-def]
+    from excavator.analysis.simulation import move_reference
+
+    return move_reference(params, dt, stop - 1, start)
+
+
+def _kept(pieces, kept: list):  # type: ignore[no-untyped-def]
+    for piece in pieces:
+        kept.append(piece)
+        yield piece
+
+
+def plot(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    from excavator.analysis.digging import digging_forces
+    from excavator.analysis.operation import move_operation
+    from excavator.dynamics.model import load_model
+    from excavator.io.plots import PLOT_NAMES, plot_all
+
+    loaded = load_model(args.params, args.payload)
+    empty = load_model(loaded.params, "none")
+    args.folder.mkdir(parents=True, exist_ok=True)
+    streams = {name: outputs.open(args.folder / name, binary=True) for name in PLOT_NAMES}
+    plot_all(
+        loaded.params,
+        move_operation(loaded),
+        move_operation(empty),
+        digging_forces(loaded.params),
+        streams.__getitem__,
+    )
+    outputs.announce(*(args.folder / name for name in PLOT_NAMES))
+    return ()
+
+
+def urdf(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    return _text(outputs, args, _model(args).urdf)
+
+
+def payload(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    import json
+
+    from excavator.machine.parameters import load_parameters
+    from excavator.machine.payload import bucket_load
+
+    load = bucket_load(load_parameters(args.params), args.standard, args.soil_density)
+    if args.format == "json":
+        return _text(outputs, args, json.dumps(load.as_dict(), indent=1) + "\n")
+    name = {"sae": "SAE J296 (1:1 repose)", "cece": "CECE (1:2 repose)"}[load.standard]
+    return _text(
+        outputs,
+        args,
+        f"Bucket load by {name}, soil {load.soil_density:g} kg/m^3\n"
+        f"  struck volume V_s (eq. 30)  {load.struck_volume:.4f} m^3\n"
+        f"  excess volume V_e (eq. 31)  {load.excess_volume:.4f} m^3\n"
+        f"  heaped volume V_h           {load.heaped_volume:.4f} m^3\n"
+        f"  mass m_C                    {load.mass:.2f} kg\n",
+    )
+
+
+def play(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    import time
+
+    from excavator.analysis.budget import require
+    from excavator.analysis.operation import move_operation
+    from excavator.dynamics.model import load_model
+    from excavator.viewer.live import serve
+    from excavator.viewer.page import write_page
+    from excavator.viewer.scene import BYTES_PER_FRAME
+
+    require(args.samples * BYTES_PER_FRAME, f"a playback of {args.samples} frames")
+    model = load_model(args.params, args.payload)
+    op = move_operation(model, args.samples)
+    title = f"excavator: loaded move operation, payload {model.payload_mass:.2f} kg"
+    if args.html is not None:
+        write_page(model, op, outputs.open(args.html), speed=args.speed, title=title)
+        outputs.announce(args.html)
+        return ()
+    with serve(model, op, speed=args.speed) as vis:
+        print(
+            f"excavator play: viewer at {vis.url()} (Ctrl-C to stop)", file=sys.stderr, flush=True
+        )
+        if args.open:
+            vis.open()
+        while True:
+            time.sleep(3600)
+
+
+def bench(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    from excavator.analysis.budget import require
+    from excavator.analysis.operation import BYTES_PER_SAMPLE
+    from excavator.cli.bench import baselines_note, benchmark, format_rows
+    from excavator.dynamics.model import load_model
+
+    require(
+        max(args.samples, args.pipeline_samples) * BYTES_PER_SAMPLE,
+        f"a benchmark of {max(args.samples, args.pipeline_samples)} samples",
+    )
+    rows = benchmark(load_model(), args.samples, args.pipeline_samples, args.repeats)
+    return _text(
+        outputs,
+        args,
+        format_rows(rows, markdown=args.format == "markdown") + "\n" + baselines_note(rows),
+    )
+
+
+COMMANDS = {
+    "forces": forces,
+    "urdf": urdf,
+    "payload": payload,
+    "play": play,
+    "bench": bench,
+    "digging-forces": digging_forces,
+    "lift-chart": lift_chart,
+    "envelope": envelope,
+    "plot": plot,
+    "simulate": simulate,
+}
+"""Command name -> function(args) -> str | Output."""

@@ -1,0 +1,52 @@
+"""Cylinder forces (eq. 19) and extension rates."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from excavator.errors import SingularPoseError
+from excavator.hydraulics.cylinders import CYLINDERS, DEAD_CENTRE_TOLERANCE
+from excavator.machine.parameters import Parameters
+
+__all__ = ["areas", "cylinder_forces", "extension_rates", "per_cylinder", "relief_force_limits"]
+
+
+def extension_rates(dl_dq: np.ndarray, qd: np.ndarray) -> np.ndarray:
+    """Cylinder extension rates dl_k/dt = dl_k/dq_k * qd_k (m/s), shape (N, 4)."""
+    return dl_dq * qd
+
+
+def cylinder_forces(tau: np.ndarray, dl_dq: np.ndarray) -> np.ndarray:
+    """Cylinder forces F_k = tau_k / (dl_k/dq_k) (N), eq. 19; positive pushes.
+
+    Raises SingularPoseError at a dead centre or linkage toggle (|dl/dq| below
+    DEAD_CENTRE_TOLERANCE), naming the cylinder and the sample, instead of returning inf.
+    """
+    bad = np.abs(dl_dq) < DEAD_CENTRE_TOLERANCE
+    if bad.any():
+        i, k = map(int, np.argwhere(bad)[0])
+        raise SingularPoseError(
+            i,
+            f"the {CYLINDERS[k]} cylinder is at a dead centre "
+            f"(dl/dq = {dl_dq[i, k]:.3g} m/rad) and cannot hold a torque",
+        )
+    return tau / dl_dq
+
+
+def per_cylinder(params: Parameters, key: str) -> np.ndarray:
+    """The parameter file's ``key`` (SI) of each cylinder, (4,): swing, boom, stick, bucket."""
+    return np.array([params.cylinders[c][key] for c in CYLINDERS])
+
+
+def areas(params: Parameters) -> tuple[np.ndarray, np.ndarray]:
+    """Cap-side and rod-side (annulus) piston areas (m^2), each (4,): swing, boom, stick,
+    bucket."""
+    bore, rod = per_cylinder(params, "bore"), per_cylinder(params, "rod")
+    return np.pi * bore**2 / 4, np.pi * (bore**2 - rod**2) / 4
+
+
+def relief_force_limits(params: Parameters) -> tuple[np.ndarray, np.ndarray]:
+    """The forces (N), each (4,), at which a cylinder's working side reaches the relief
+    pressure: pulling -p A_ann on the rod side, and pushing p A_cap on the cap side."""
+    cap, annulus = areas(params)
+    return -params.relief_pressure * annulus, params.relief_pressure * cap

@@ -1,0 +1,239 @@
+"""Writing outputs so that a failed run leaves nothing behind and harms nothing it replaces.
+
+A run's outputs (stdout, ``--output FILE``, side files such as ``--plot`` and ``--html``) are
+opened through one ``Outputs`` and committed together when the run succeeds, or discarded
+together when it fails, is interrupted or is stopped by a signal:
+
+- a regular file (or a new one) is written to a temporary file in its folder, then renamed
+  over it: atomic, and the file keeps an existing file's permission bits;
+- a symlink is followed, and its target is written as above;
+- a device, FIFO or socket cannot be replaced atomically: the output is spooled and then
+  written straight into it (``/dev/full`` then fails with "No space left on device");
+- stdout is spooled too, so that a failed run prints nothing.
+
+Every error names the user's path, never a temporary one.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import shutil
+import stat
+import sys
+import tempfile
+from pathlib import Path
+from types import TracebackType
+from typing import IO, Any
+
+from excavator.errors import OutputError
+
+__all__ = ["Outputs", "write_atomically"]
+
+SPOOL_IN_MEMORY = 8 << 20
+"""Bytes of spooled output (stdout, devices) kept in memory before it goes to a temporary
+file."""
+
+
+class _Entry:
+    """One pending output: ``stream`` to write to; ``commit`` or ``discard`` at the end."""
+
+    def __init__(self, shown: Path | str, binary: bool, raw: IO[bytes]) -> None:
+        self.shown, self.raw = shown, raw
+        self.stream: IO[Any] = (
+            raw
+            if binary
+            else io.TextIOWrapper(raw, encoding="utf-8", newline="", write_through=False)
+        )
+
+    def prepare(self) -> None:
+        """Flush what was written, so that ``commit`` has as little left as possible to fail."""
+        try:
+            self.stream.flush()
+        except OSError as error:
+            raise _named(self.shown, error) from None
+
+    def commit(self) -> None:
+        raise NotImplementedError
+
+    def discard(self) -> None:
+        """Drop what was written, without flushing buffers into the file first."""
+        inner = getattr(self.raw, "raw", self.raw)
+        inner.close()
+
+
+class _NamedBuffer(io.BufferedWriter):
+    """A file's buffer whose write errors (a full disk) name the user's path."""
+
+    def __init__(self, fd: int, shown: Path | str) -> None:
+        super().__init__(io.FileIO(fd, "wb"))
+        self.shown = shown
+
+    def write(self, data: Any) -> int:
+        try:
+            return super().write(data)
+        except OSError as error:
+            raise _named(self.shown, error) from None
+
+    def flush(self) -> None:
+        try:
+            super().flush()
+        except OSError as error:
+            raise _named(self.shown, error) from None
+
+
+class _Atomic(_Entry):
+    """A regular file: a temporary file beside it, renamed over it."""
+
+    def __init__(self, shown: Path, target: Path, binary: bool) -> None:
+        try:
+            fd, self.tmp = tempfile.mkstemp(
+                prefix=f".{target.name}.", suffix=".tmp", dir=target.parent
+            )
+        except OSError as error:
+            raise _named(shown, error) from None
+        try:
+            mode = stat.S_IMODE(target.stat().st_mode)
+        except FileNotFoundError:
+            mode = 0o666 & ~_umask()  # as open() would make it, not mkstemp's 0600
+        os.fchmod(fd, mode)
+        self.target = target
+        super().__init__(shown, binary, _NamedBuffer(fd, shown))
+
+    def prepare(self) -> None:
+        super().prepare()
+        try:
+            os.fsync(self.raw.fileno())
+        except OSError as error:
+            raise _named(self.shown, error) from None
+
+    def commit(self) -> None:
+        try:
+            self.raw.raw.close()
+            os.replace(self.tmp, self.target)
+        except OSError as error:
+            self.discard()
+            raise _named(self.shown, error) from None
+
+    def discard(self) -> None:
+        super().discard()
+        if os.path.lexists(self.tmp):
+            os.unlink(self.tmp)
+
+
+class _Direct(_Entry):
+    """A device, FIFO or stdout: spooled, then written straight into it."""
+
+    def __init__(self, shown: Path | str, target: Path | None, binary: bool) -> None:
+        self.target = target
+        super().__init__(shown, binary, tempfile.SpooledTemporaryFile(max_size=SPOOL_IN_MEMORY))  # noqa: SIM115
+
+    def commit(self) -> None:
+        self.raw.seek(0)
+        try:
+            if self.target is None:
+                sys.stdout.flush()
+                shutil.copyfileobj(self.raw, sys.stdout.buffer)
+                sys.stdout.buffer.flush()
+            else:
+                with self.target.open("wb") as device:
+                    shutil.copyfileobj(self.raw, device)
+        except BrokenPipeError:
+            raise
+        except OSError as error:
+            raise _named(self.shown, error) from None
+        finally:
+            self.raw.close()
+
+
+class Outputs:
+    """The outputs of one run, committed when the ``with`` block ends without an exception,
+    and all discarded when it ends with one (signals included). All are flushed (and files
+    synced) first; then files are renamed into place, and devices and stdout, which cannot
+    be taken back, are written last."""
+
+    def __init__(self, name: str = "excavator") -> None:
+        self.name = name
+        self._entries: list[_Entry] = []
+        self._announced: list[Path] = []
+
+    def announce(self, *paths: Path) -> None:
+        """Say on stderr, once all is committed, that ``paths`` were written."""
+        self._announced.extend(paths)
+
+    def open(self, path: Path | None, binary: bool = False) -> IO[Any]:
+        """A stream for ``path`` (None: stdout), text (UTF-8, ``\\n``) or ``binary``.
+
+        Raises OutputError, naming ``path``, when it cannot be written: a missing or
+        read-only folder, a directory, a device without write permission."""
+        entry = _entry(path, binary)
+        self._entries.append(entry)
+        return entry.stream
+
+    def __enter__(self) -> Outputs:
+        return self
+
+    def __exit__(
+        self,
+        kind: type[BaseException] | None,
+        error: BaseException | None,
+        trace: TracebackType | None,
+    ) -> None:
+        entries, self._entries = self._entries, []
+        if kind is not None:
+            for entry in entries:
+                entry.discard()
+            return
+        entries.sort(key=lambda entry: isinstance(entry, _Direct))  # stable: files first
+        try:
+            for entry in entries:
+                entry.prepare()
+        except BaseException:
+            for entry in entries:
+                entry.discard()
+            raise
+        for done, entry in enumerate(entries):
+            try:
+                entry.commit()
+            except BaseException:
+                for later in entries[done + 1 :]:
+                    later.discard()
+                raise
+        for path in self._announced:
+            print(f"{self.name}: wrote {path}", file=sys.stderr)
+
+
+def _entry(path: Path | None, binary: bool) -> _Entry:
+    if path is None:
+        return _Direct("stdout", None, binary)
+    target = Path(os.path.realpath(path))  # a symlink is followed to its target
+    try:
+        mode = target.stat().st_mode
+    except FileNotFoundError:
+        return _Atomic(path, target, binary)
+    except OSError as error:
+        raise _named(path, error) from None
+    if stat.S_ISDIR(mode):
+        raise OutputError(f"{path}: is a directory")
+    if stat.S_ISREG(mode):
+        return _Atomic(path, target, binary)
+    if not os.access(target, os.W_OK):
+        raise OutputError(f"{path}: cannot write: Permission denied")
+    return _Direct(path, target, binary)
+
+
+def write_atomically(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` as one run's only output: atomically for a regular file,
+    straight into a device. A failure leaves any existing file as it was."""
+    with Outputs() as outputs:
+        outputs.open(path).write(text)
+
+
+def _named(shown: Path | str, error: OSError) -> OutputError:
+    return OutputError(f"{shown}: cannot write: {error.strerror or error}")
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask

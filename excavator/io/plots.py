@@ -1,0 +1,150 @@
+"""Plots with matplotlib (the optional extra ``[plot]``): the paper's Figures 6-8 redrawn,
+pressures, digging-force curves and the static force envelope as a heat map.
+
+matplotlib is imported here only, with its non-interactive Agg backend.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any, BinaryIO
+
+import numpy as np
+
+from excavator.analysis.circuit import duty
+from excavator.analysis.digging import DiggingForces
+from excavator.analysis.envelope import EnvelopeExtremes
+from excavator.analysis.operation import Operation
+from excavator.hydraulics.cylinders import CYLINDERS
+from excavator.machine.parameters import Parameters
+
+__all__ = ["PLOT_NAMES", "plot_all", "plot_envelope"]
+
+_UNITS = {
+    "angle": ("joint angle", "deg"),
+    "force": ("cylinder force", "kN"),
+    "tau": ("joint torque", "kN m"),
+    "pressure": ("working-side pressure", "MPa"),
+}
+
+
+def _pyplot() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig: Any, path: Target) -> Target:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110, format="png")
+    _pyplot().close(fig)
+    return path
+
+
+def _curves(ax: Any, t: np.ndarray, values: np.ndarray, quantity: str, title: str) -> None:
+    name, unit = _UNITS[quantity]
+    for k, cylinder in enumerate(CYLINDERS):
+        ax.plot(t, values[:, k], label=cylinder)
+    ax.set(xlabel="t [s]", ylabel=f"{name} [{unit}]", title=title)
+    ax.grid(alpha=0.3)
+    ax.legend()
+
+
+PLOT_NAMES = (
+    "fig6_joint_angles.png",
+    "fig7_cylinder_forces_loaded.png",
+    "fig8_unloaded_torques_forces.png",
+    "pressures.png",
+    "digging_forces.png",
+)
+"""The files of ``plot_all``, in the order written."""
+Target = Path | BinaryIO
+
+
+def plot_all(
+    params: Parameters,
+    loaded: Operation,
+    empty: Operation,
+    digging: DiggingForces,
+    target: Callable[[str], Target],
+) -> list[Target]:
+    """Draw the PNGs of PLOT_NAMES, each saved into ``target(name)`` (a path or a binary
+    stream); return the targets."""
+    plt = _pyplot()
+    out = []
+    fig, ax = plt.subplots(figsize=(7, 4))
+    _curves(
+        ax,
+        loaded.t,
+        np.degrees(loaded.q),
+        "angle",
+        "Figure 6: joint angles over the move path (eqs. 33-39)",
+    )
+    out.append(_save(fig, target("fig6_joint_angles.png")))
+    fig, ax = plt.subplots(figsize=(7, 4))
+    _curves(
+        ax,
+        loaded.t,
+        loaded.force / 1e3,
+        "force",
+        "Figure 7: cylinder forces, move operation with load",
+    )
+    out.append(_save(fig, target("fig7_cylinder_forces_loaded.png")))
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4))
+    _curves(left, empty.t, empty.tau / 1e3, "tau", "Figure 8a: joint torques, no load")
+    _curves(right, empty.t, empty.force / 1e3, "force", "Figure 8b: cylinder forces, no load")
+    out.append(_save(fig, target("fig8_unloaded_torques_forces.png")))
+    fig, ax = plt.subplots(figsize=(7, 4))
+    _curves(
+        ax,
+        loaded.t,
+        duty(params, loaded).pressure / 1e6,
+        "pressure",
+        "Working-side pressures, move operation with load",
+    )
+    ax.axhline(params.relief_pressure / 1e6, color="k", ls="--", label="relief")
+    ax.legend()
+    out.append(_save(fig, target("pressures.png")))
+    out.append(_digging(plt, digging, target("digging_forces.png")))
+    return out
+
+
+def _digging(plt: Any, digging: DiggingForces, path: Target) -> Target:
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4))
+    left.plot(np.degrees(digging.bucket_angle), digging.breakout / 1e3)
+    left.set(
+        xlabel="bucket angle θ4 [deg]",
+        ylabel="tip force [kN]",
+        title=f"Bucket breakout at relief: max {digging.bucket_breakout / 1e3:.1f} kN",
+    )
+    right.plot(np.degrees(digging.stick_angle), digging.tearout / 1e3)
+    right.set(
+        xlabel="stick angle θ3 [deg]",
+        ylabel="tip force [kN]",
+        title=f"Arm tear-out at relief: max {digging.arm_tearout / 1e3:.1f} kN",
+    )
+    for ax in (left, right):
+        ax.grid(alpha=0.3)
+    return _save(fig, path)
+
+
+def plot_envelope(envelope: EnvelopeExtremes, path: Target) -> Target:
+    """Heat maps of the largest static |F| over the bucket angle, per boom and stick angle,
+    for the boom, stick and bucket cylinders, as a PNG."""
+    plt = _pyplot()
+    force = envelope.heat / 1e3
+    boom, stick = np.degrees(envelope.boom), np.degrees(envelope.stick)
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4))
+    for ax, k in zip(axes, (1, 2, 3), strict=True):
+        image = ax.pcolormesh(stick, boom, force[..., k], shading="auto")
+        fig.colorbar(image, ax=ax, label="largest static |F| over θ4 [kN]")
+        ax.set(
+            xlabel="stick angle θ3 [deg]",
+            ylabel="boom angle θ2 [deg]",
+            title=f"{CYLINDERS[k]} cylinder",
+        )
+    return _save(fig, path)

@@ -1,0 +1,525 @@
+"""Output formats of an operation: CSV and JSON in SI units, human table and Markdown.
+
+CSV columns come first in this order, 1 swing, 2 boom, 3 stick, 4 bucket:
+t, q1-q4, qd1-qd4, qdd1-qdd4, tau1-tau4, length1-length4, force1-force4 (s, rad, rad/s,
+rad/s^2, N m, m, N). Then the circuit's: pressure1-4 (Pa, working side), flow1-4 (m^3/s
+into the working side), power1-4 (W), and the feasibility flags, each by how much a limit is
+broken and 0 where it holds: stroke_excess1-4 (m), relief_excess1-4 (Pa) and
+toggle_excess1-4 (m/rad). JSON is a list of objects with the same keys. The table and
+Markdown formats show angles in deg, lengths in m, forces in kN and pressures in MPa, flag
+the broken limits per sample, and end with the peaks, energies and feasibility.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import tempfile
+from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass
+from functools import cached_property, partial
+from typing import TextIO
+
+import numpy as np
+
+from excavator.analysis.circuit import Duty, Feasibility, Violation, duty, feasibility
+from excavator.analysis.operation import Operation
+from excavator.analysis.simulation import Simulation
+from excavator.errors import ExcavatorError
+from excavator.hydraulics.cylinders import CYLINDERS
+from excavator.machine.parameters import Parameters
+
+__all__ = [
+    "COLUMNS",
+    "FORMATS",
+    "SIMULATION_COLUMNS",
+    "Report",
+    "SimulationTotals",
+    "Totals",
+    "energies",
+    "peak_forces",
+    "write_report",
+    "write_simulation",
+]
+
+_QUANTITIES = ("q", "qd", "qdd", "tau", "length", "force")
+_CIRCUIT = ("pressure", "flow", "power")
+_FLAGS = ("stroke", "relief", "toggle")
+COLUMNS = (
+    "t",
+    *(f"{name}{k}" for name in _QUANTITIES for k in range(1, 5)),
+    *(f"{name}{k}" for name in _CIRCUIT for k in range(1, 5)),
+    *(f"{name}_excess{k}" for name in _FLAGS for k in range(1, 5)),
+)
+FORMATS = ("table", "csv", "json", "markdown")
+SIMULATION_COLUMNS = (
+    "t",
+    *(f"{name}{k}" for name in ("q", "qd", "force") for k in range(1, 5)),
+    "error",
+)
+_LITRES_PER_MINUTE = 60e3  # per m^3/s
+_BLOCK = 4096  # rows formatted and written at once: bounded memory, few writes
+
+
+@dataclass(frozen=True)
+class Report:
+    """An operation with its circuit duty and feasibility, ready to print."""
+
+    op: Operation
+    duty: Duty
+    feasibility: Feasibility
+
+    @classmethod
+    def of(cls, params: Parameters, op: Operation) -> Report:
+        load = duty(params, op)
+        return cls(op, load, feasibility(params, op, load))
+
+    @cached_property
+    def violations(self) -> list[Violation]:
+        return self.feasibility.violations(self.op.t)
+
+
+def _matrix(report: Report) -> np.ndarray:
+    op, load, flags = report.op, report.duty, report.feasibility
+    return _finite(
+        np.column_stack(
+            [
+                op.t,
+                *(getattr(op, name) for name in _QUANTITIES),
+                *(getattr(load, name) for name in _CIRCUIT),
+                *(getattr(flags, name) for name in _FLAGS),
+            ]
+        ),
+        COLUMNS,
+    )
+
+
+def _finite(matrix: np.ndarray, columns: tuple[str, ...]) -> np.ndarray:
+    """``matrix``, or ExcavatorError naming the first sample (by its time) and column that
+    is not finite: an overflow of the inputs, never written as NaN or Infinity."""
+    bad = ~np.isfinite(matrix)
+    if bad.any():
+        i, j = map(int, np.argwhere(bad)[0])
+        raise ExcavatorError(
+            f"{columns[j]} at t = {matrix[i, 0]:g} s is not finite: the "
+            "inputs overflow the arithmetic"
+        )
+    return matrix
+
+
+def peak_forces(op: Operation) -> list[dict[str, float | str | None]]:
+    """Per cylinder: the peak push (largest F > 0) and pull (most negative F < 0), in N, and
+    the first times (s) they are reached, to 1e-9 relative (the move repeats itself every
+    1.5 s, so its peaks come in equal pairs); None where the cylinder never pushes, or never
+    pulls."""
+    totals = Totals()
+    totals.add_peaks(op)
+    return totals.peak_rows()
+
+
+def energies(report: Report) -> tuple[np.ndarray, np.ndarray]:
+    """Per cylinder, the energy it delivers (J, >= 0) and the energy the load returns to it
+    (J, <= 0): trapezoidal integrals of max(P, 0) and min(P, 0) over time."""
+    totals = Totals()
+    totals.add(report)
+    return totals.delivered, totals.returned
+
+
+class _Peak:
+    """The first sample within 1e-9 relative of the largest value so far of ``sign`` F, one
+    cylinder, over pieces of an operation in time order."""
+
+    def __init__(self, sign: float) -> None:
+        self.sign, self.best, self.value, self.time, self.scale = sign, -np.inf, 0.0, 0.0, 0.0
+
+    def add(self, t: np.ndarray, f: np.ndarray) -> None:
+        self.scale = max(self.scale, float(np.abs(f).max()))
+        tie = 1e-9 * self.scale
+        signed = self.sign * f
+        best = float(signed.max())
+        if best > self.best + tie:
+            i = int(np.argmax(signed >= best - tie))
+            self.best, self.value, self.time = best, float(f[i]), float(t[i])
+        self.best = max(self.best, best)
+
+    def result(self) -> tuple[float | None, float | None]:
+        return (self.value, self.time) if self.sign * self.value > 0 else (None, None)
+
+
+class Totals:
+    """What the summary of a report needs, gathered piece by piece in time order: peaks,
+    peak pressures and flows, energies and the broken limits."""
+
+    def __init__(self) -> None:
+        self.peaks = [(_Peak(1.0), _Peak(-1.0)) for _ in CYLINDERS]
+        self.pressure, self.flow = np.zeros(4), np.zeros(4)
+        self.delivered, self.returned = np.zeros(4), np.zeros(4)
+        self._last: tuple[float, np.ndarray] | None = None
+        self._broken: dict[tuple[str, int], list[float]] = {}
+
+    def add_peaks(self, op: Operation) -> None:
+        for k, (push, pull) in enumerate(self.peaks):
+            push.add(op.t, op.force[:, k])
+            pull.add(op.t, op.force[:, k])
+
+    def add(self, report: Report) -> None:
+        op, load = report.op, report.duty
+        self.add_peaks(op)
+        self.pressure = np.maximum(self.pressure, load.pressure.max(axis=0))
+        self.flow = np.maximum(self.flow, np.abs(load.flow).max(axis=0))
+        t, power = op.t, load.power
+        if self._last is not None:  # the trapezoid between the last piece and this one
+            t, power = np.concatenate([[self._last[0]], t]), np.vstack([self._last[1], power])
+        self.delivered += np.trapezoid(np.maximum(power, 0), t, axis=0)
+        self.returned += np.trapezoid(np.minimum(power, 0), t, axis=0)
+        self._last = (float(op.t[-1]), load.power[-1])
+        self._add_broken(report)
+
+    def _add_broken(self, report: Report) -> None:
+        for kind in _FLAGS:
+            excess = getattr(report.feasibility, kind)
+            for k in range(4):
+                bad = excess[:, k] > 0
+                if not bad.any():
+                    continue
+                worst = int(np.argmax(excess[:, k]))
+                amount = float(excess[worst, k])
+                seen = self._broken.setdefault(
+                    (kind, k), [float(report.op.t[int(np.argmax(bad))]), 0.0, -np.inf]
+                )
+                if amount > seen[2]:
+                    seen[1:] = [float(report.op.t[worst]), amount]
+
+    def peak_rows(self) -> list[dict[str, float | str | None]]:
+        rows = []
+        for name, (push, pull) in zip(CYLINDERS, self.peaks, strict=True):
+            (f_push, t_push), (f_pull, t_pull) = push.result(), pull.result()
+            rows.append(
+                {
+                    "cylinder": name,
+                    "push": f_push,
+                    "t_push": t_push,
+                    "pull": f_pull,
+                    "t_pull": t_pull,
+                }
+            )
+        return rows
+
+    @property
+    def violations(self) -> list[Violation]:
+        """Every cylinder and limit broken, in the order of Feasibility.violations."""
+        return [
+            Violation(kind, CYLINDERS[k], *self._broken[kind, k])
+            for kind in _FLAGS
+            for k in range(4)
+            if (kind, k) in self._broken
+        ]
+
+
+def _csv_header(columns: tuple[str, ...]) -> str:
+    return ",".join(columns) + "\n"
+
+
+def _csv_rows(matrix: np.ndarray) -> Iterator[str]:
+    for start in range(0, len(matrix), _BLOCK):
+        yield "".join(
+            ",".join(f"{x:.12g}" for x in row) + "\n" for row in matrix[start : start + _BLOCK]
+        )
+
+
+class _Json:
+    """A JSON list of objects written row by row, as ``json.dumps(rows, indent=1)`` would."""
+
+    def __init__(self, stream: TextIO, columns: tuple[str, ...]) -> None:
+        self.stream, self.columns, self.first = stream, columns, True
+
+    def rows(self, matrix: np.ndarray) -> None:
+        for start in range(0, len(matrix), _BLOCK):
+            parts = []
+            for row in matrix[start : start + _BLOCK]:
+                text = json.dumps(
+                    dict(zip(self.columns, map(float, row), strict=True)), indent=1, allow_nan=False
+                )
+                parts.append(("[\n" if self.first else ",\n") + " " + text.replace("\n", "\n "))
+                self.first = False
+            self.stream.write("".join(parts))
+
+    def close(self) -> None:
+        self.stream.write("[]\n" if self.first else "\n]\n")
+
+
+def _flags(flags: Feasibility, i: int) -> str:
+    broken = [
+        f"{CYLINDERS[k]}:{name}"
+        for name in _FLAGS
+        for k in range(4)
+        if getattr(flags, name)[i, k] > 0
+    ]
+    return " ".join(broken) or "-"
+
+
+_HEADER = [
+    "t [s]",
+    *(f"{c} θ [deg]" for c in CYLINDERS),
+    *(f"{c} l [m]" for c in CYLINDERS),
+    *(f"{c} F [kN]" for c in CYLINDERS),
+    *(f"{c} p [MPa]" for c in CYLINDERS),
+    "flags",
+]
+
+
+def _human_rows(report: Report) -> list[list[str]]:
+    op = report.op
+    columns = [
+        (op.t[:, None], 3, 1.0),
+        (op.q, 2, 180 / np.pi),
+        (op.length, 4, 1.0),
+        (op.force, 3, 1e-3),
+        (report.duty.pressure, 2, 1e-6),
+    ]
+    rows = []
+    for i in range(len(op.t)):
+        cells = [f"{x * scale:.{digits}f}" for values, digits, scale in columns for x in values[i]]
+        rows.append([*cells, _flags(report.feasibility, i)])
+    return rows
+
+
+def _fmt(x: float | None, digits: int, scale: float = 1.0) -> str:
+    return "—" if x is None else f"{x * scale:.{digits}f}"
+
+
+_SUMMARY_HEADER = [
+    "cylinder",
+    "peak push [kN]",
+    "at t [s]",
+    "peak pull [kN]",
+    "at t [s]",
+    "peak p [MPa]",
+    "peak |Q| [L/min]",
+    "energy in [J]",
+    "energy out [J]",
+]
+
+
+def _summary_rows(totals: Totals) -> list[list[str]]:
+    return [
+        [
+            p["cylinder"],
+            _fmt(p["push"], 3, 1e-3),
+            _fmt(p["t_push"], 3),
+            _fmt(p["pull"], 3, 1e-3),
+            _fmt(p["t_pull"], 3),
+            _fmt(totals.pressure[k], 2, 1e-6),
+            _fmt(totals.flow[k], 2, _LITRES_PER_MINUTE),
+            _fmt(totals.delivered[k], 1),
+            _fmt(totals.returned[k], 1),
+        ]
+        for k, p in enumerate(totals.peak_rows())
+    ]
+
+
+class _Aligned:
+    """A table with right-aligned columns, two spaces apart. Rows are spooled to a temporary
+    file as they come, so that the column widths are known before the first row is written
+    and memory stays bounded."""
+
+    def __init__(self, header: list[str]) -> None:
+        self.header, self.widths = header, [len(h) for h in header]
+        self.spool = tempfile.TemporaryFile("w+", encoding="utf-8")  # noqa: SIM115
+
+    def add(self, rows: list[list[str]]) -> None:
+        for row in rows:
+            self.widths = [max(w, len(c)) for w, c in zip(self.widths, row, strict=True)]
+        self.spool.write("".join("\t".join(row) + "\n" for row in rows))
+
+    def _line(self, cells: list[str]) -> str:
+        return "  ".join(c.rjust(w) for c, w in zip(cells, self.widths, strict=True)) + "\n"
+
+    def write(self, stream: TextIO) -> None:
+        stream.write(self._line(self.header) + self._line(["-" * w for w in self.widths]))
+        self.spool.seek(0)
+        block: list[str] = []
+        for line in self.spool:
+            block.append(self._line(line.rstrip("\n").split("\t")))
+            if len(block) == _BLOCK:
+                stream.write("".join(block))
+                block = []
+        stream.write("".join(block))
+        self.spool.close()
+
+
+class _Markdown:
+    """A Markdown table, written row by row."""
+
+    def __init__(self, stream: TextIO, header: list[str]) -> None:
+        self.stream = stream
+        stream.write(
+            "| " + " | ".join(header) + " |\n" + "|" + "|".join("---:" for _ in header) + "|\n"
+        )
+
+    def add(self, rows: list[list[str]]) -> None:
+        self.stream.write("".join("| " + " | ".join(r) + " |\n" for r in rows))
+
+
+def _table(header: list[str], rows: list[list[str]], markdown: bool) -> str:
+    out = io.StringIO()
+    if markdown:
+        _Markdown(out, header).add(rows)
+    else:
+        table = _Aligned(header)
+        table.add(rows)
+        table.write(out)
+    return out.getvalue().rstrip("\n")
+
+
+def _feasibility_text(violations: list[Violation]) -> str:
+    if not violations:
+        return "Feasible: every cylinder within its stroke, below relief and clear of toggle."
+    return "Infeasible:\n" + "\n".join(f"- {v.describe()}" for v in violations)
+
+
+class _Writer:
+    """One output in one format, written piece by piece: CSV and JSON rows as they come; a
+    table (spooled, for its column widths) or Markdown, ended by a summary."""
+
+    def __init__(
+        self, stream: TextIO, fmt: str, columns: tuple[str, ...], header: list[str], title: str
+    ) -> None:
+        self.stream, self.fmt, self.title = stream, fmt, title
+        self.body: _Aligned | _Markdown | _Json | None = None
+        if fmt == "csv":
+            stream.write(_csv_header(columns))
+        elif fmt == "json":
+            self.body = _Json(stream, columns)
+        elif fmt == "markdown":
+            stream.write(f"## {title}\n\n")
+            self.body = _Markdown(stream, header)
+        else:
+            self.body = _Aligned(header)
+
+    @property
+    def human(self) -> bool:
+        return isinstance(self.body, (_Aligned, _Markdown))
+
+    def add(self, matrix: np.ndarray, rows: Callable[[], list[list[str]]]) -> None:
+        """A piece: its ``matrix`` for CSV and JSON, its human ``rows`` (made only if needed)."""
+        if isinstance(self.body, _Json):
+            self.body.rows(matrix)
+        elif self.body is None:
+            self.stream.writelines(_csv_rows(matrix))
+        else:
+            self.body.add(rows())
+
+    def close(self, summary: Callable[[], str]) -> None:
+        """End the output; a human format ends with ``summary()``."""
+        if isinstance(self.body, _Json):
+            self.body.close()
+        elif isinstance(self.body, _Aligned):
+            self.stream.write(f"{self.title}\n\n")
+            self.body.write(self.stream)
+        if self.human:
+            self.stream.write(summary())
+
+
+def write_report(
+    stream: TextIO, params: Parameters, pieces: Iterable[Operation], fmt: str, title: str = ""
+) -> Totals:
+    """Write the operation given as ``pieces`` (in time order) to ``stream`` in ``fmt``:
+    table, csv, json or markdown. Each piece is reported and written before the next is
+    computed, so memory does not grow with the number of samples. Returns the totals, whose
+    ``violations`` a caller may check (``--strict``)."""
+    totals, writer = Totals(), _Writer(stream, fmt, COLUMNS, _HEADER, title)
+    for op in pieces:
+        report = Report.of(params, op)
+        writer.add(_matrix(report), partial(_human_rows, report))
+        totals.add(report)
+        del op, report  # free this piece before the next is computed
+    writer.close(partial(_summary, totals, fmt == "markdown"))
+    return totals
+
+
+def _summary(totals: Totals, markdown: bool) -> str:
+    summary = (
+        "Peaks and energies (push > 0 extends the cylinder, pull < 0 retracts it; "
+        "p and Q on the working side)"
+    )
+    sub = "### " if markdown else ""
+    return (
+        f"\n{sub}{summary}\n\n"
+        f"{_table(_SUMMARY_HEADER, _summary_rows(totals), markdown)}\n\n"
+        f"{_feasibility_text(totals.violations)}\n"
+    )
+
+
+def _simulation_matrix(sim: Simulation) -> np.ndarray:
+    return _finite(
+        np.column_stack([sim.t, sim.q, sim.qd, sim.force, sim.error]), SIMULATION_COLUMNS
+    )
+
+
+_SIMULATION_HEADER = [
+    "t [s]",
+    *(f"{c} θ [deg]" for c in CYLINDERS),
+    *(f"{c} F [kN]" for c in CYLINDERS),
+    "error [mm]",
+]
+
+
+def _simulation_rows(sim: Simulation, first: int, every: int) -> list[list[str]]:
+    return [
+        [
+            f"{sim.t[i]:.3f}",
+            *(f"{np.degrees(x):.3f}" for x in sim.q[i]),
+            *(f"{f / 1e3:.3f}" for f in sim.force[i]),
+            f"{1e3 * sim.error[i]:.4f}",
+        ]
+        for i in range(first, len(sim.t), every)
+    ]
+
+
+@dataclass
+class SimulationTotals:
+    """What a simulation's summary needs, gathered piece by piece: point 3's error at the
+    start, its largest after 1 s (None before), at the end, and the last time (s)."""
+
+    start: float = 0.0
+    late: float | None = None
+    end: float = 0.0
+    t: float = 0.0
+    samples: int = 0
+
+    def add(self, sim: Simulation) -> None:
+        if self.samples == 0:
+            self.start = float(sim.error[0])
+        late = sim.t >= 1.0
+        if late.any():
+            self.late = max(self.late or 0.0, float(sim.error[late].max()))
+        self.end, self.t = float(sim.error[-1]), float(sim.t[-1])
+        self.samples += len(sim.t)
+
+
+def write_simulation(
+    stream: TextIO,
+    pieces: Iterable[Simulation],
+    fmt: str,
+    dt: float,
+    title: str = "",
+    summary: Callable[[SimulationTotals], str] | None = None,
+) -> SimulationTotals:
+    """Write a simulation given as ``pieces`` (in time order): CSV or JSON with
+    SIMULATION_COLUMNS (s, rad, rad/s, N, m), or a table of every 50 ms with degrees, kN and
+    mm, then ``summary(totals)``. Memory does not grow with the number of steps."""
+    totals, writer = (
+        SimulationTotals(),
+        _Writer(stream, fmt, SIMULATION_COLUMNS, _SIMULATION_HEADER, title),
+    )
+    every = max(1, round(0.05 / dt))
+    for sim in pieces:
+        writer.add(
+            _simulation_matrix(sim),
+            partial(_simulation_rows, sim, (-totals.samples) % every, every),
+        )
+        totals.add(sim)
+        del sim  # free this piece before the next is computed
+    writer.close(lambda: f"\n{summary(totals) if summary else ''}\n")
+    return totals

@@ -1,0 +1,48 @@
+"""Description: the xacro in ``urdf/`` turned into URDF text for one parameter file.
+
+xacro evaluates ``${...}`` as Python, so nothing a user supplies may reach its expression
+text. The xacro reads its numbers with ``xacro.load_yaml('params.yaml')``, a fixed name
+relative to itself: the package copies the xacro into a private temporary folder and writes
+there, under that name, the checked numbers of the parameter file and nothing else (no
+strings, no path). The payload mass goes in as ``repr`` of a finite float.
+"""
+
+from __future__ import annotations
+
+import shutil
+import tempfile
+from pathlib import Path
+
+import yaml
+
+from excavator.errors import ExcavatorError
+from excavator.machine.parameters import Parameters, urdf_dir
+from excavator.machine.payload import checked_mass
+
+__all__ = ["XACRO_FILE", "urdf_text"]
+
+XACRO_FILE = "excavator.urdf.xacro"
+PARAMS_NAME = "params.yaml"
+"""The fixed name under which the xacro finds its numbers."""
+
+
+def urdf_text(params: Parameters, payload_mass: float = 0.0) -> str:
+    """The URDF (XML text) of the machine of ``params`` with a payload of ``payload_mass`` kg.
+
+    The payload is a point mass at the bucket's centre of mass (eq. 32), on a fixed link.
+    """
+    import xacro  # about 20 ms: only where a URDF is made
+
+    payload_mass = checked_mass(payload_mass)
+    with tempfile.TemporaryDirectory(prefix="excavator-") as folder:
+        xacro_file = Path(folder) / XACRO_FILE
+        shutil.copyfile(urdf_dir() / XACRO_FILE, xacro_file)
+        (Path(folder) / PARAMS_NAME).write_text(yaml.safe_dump(params.source), encoding="utf-8")
+        try:
+            document = xacro.process_file(
+                str(xacro_file), mappings={"payload_mass": repr(float(payload_mass))}
+            )
+        except (xacro.XacroException, OSError, KeyError, TypeError) as error:
+            raise ExcavatorError(f"{params.path}: the xacro failed: {error}") from None
+    # xacro's banner names the file it read: name the shipped one, not the temporary copy.
+    return document.toprettyxml(indent="  ").replace(str(xacro_file), str(urdf_dir() / XACRO_FILE))

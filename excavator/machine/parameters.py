@@ -1,0 +1,409 @@
+"""The parameter file: one YAML file holding every number of the model, with units.
+
+The default file, ``urdf/mini_excavator.yaml``, is the paper's machine: Tables 1 and 2, the
+bucket of the section LOAD ON THE BUCKET, and our labelled assumptions. Both the xacro and
+this module read it. It is loaded with YAML's safe loader: a parameter file is data, never code.
+On load every field is checked (name, type, unit, sign, inertia physics) and converted to SI:
+lengths in m, angles in rad, masses in kg, inertia in kg m^2.
+
+A parameter file is untrusted data (SECURITY.md): it is read whole only up to MAX_FILE_BYTES,
+YAML anchors and aliases are refused before anything is built from them, a duplicate key is
+an error, and every number must lie in a range wide enough for any excavator (RANGES) before
+any arithmetic runs. Numbers may be written in any float syntax (``1.2e3``, ``.5``,
+``1_000``); ``.nan`` and ``.inf`` are refused.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Hashable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from excavator.errors import ParameterError
+from excavator.machine.text import read_text, short
+
+__all__ = [
+    "Link",
+    "Parameters",
+    "default_parameter_file",
+    "inertia_tensor",
+    "load_parameters",
+    "urdf_dir",
+]
+
+SCHEMA_VERSION = "excavator-parameters/1"
+MAX_FILE_BYTES = 1_000_000
+"""Largest parameter file read (bytes): the paper's is about 12 kB."""
+_BASE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's is ten times faster
+LINK_NAMES = ("base", "boom", "stick", "bucket")
+JOINT_NAMES = ("swing", "boom", "stick", "bucket")
+
+# Kinds of leaf: how a value is checked and converted to SI.
+_LENGTH, _ANGLE, _MASS, _SIGN, _INERTIA, _LIMITS, _POSITIVE, _DIAMETER, _PRESSURE = (
+    "length",
+    "angle",
+    "mass",
+    "sign",
+    "inertia",
+    "limits",
+    "positive",
+    "diameter",
+    "pressure",
+)
+_UNITS = {
+    _LENGTH: "m",
+    _ANGLE: "deg",
+    _MASS: "kg",
+    _SIGN: "1",
+    _INERTIA: "kg m^2",
+    _LIMITS: "deg",
+    _DIAMETER: "mm",
+    _PRESSURE: "MPa",
+}
+_SCALE = {_DIAMETER: 1e-3, _PRESSURE: 1e6}  # to SI
+RANGES = {
+    _LENGTH: 100.0,
+    _ANGLE: 360.0,
+    _LIMITS: 360.0,
+    _MASS: 1e6,
+    _DIAMETER: 1e5,
+    _PRESSURE: 1e4,
+    _INERTIA: 1e10,
+    _POSITIVE: 1e6,
+    _SIGN: 1.0,
+}
+"""Largest magnitude of a value of each kind, in the file's units: lengths 100 m, angles
+360 deg, masses 10^6 kg, diameters 10^5 mm (100 m), pressures 10^4 MPa, inertia entries
+10^10 kg m^2 (10^6 kg at 100 m), and any other positive quantity 10^6 in its unit."""
+SMALLEST = {_LENGTH: 1e-6, _MASS: 1e-6, _DIAMETER: 1e-3, _PRESSURE: 1e-6, _POSITIVE: 1e-9}
+"""Smallest positive value of each kind, in the file's units (1 um, 1 mg, 1 Pa, ...): below
+them, areas and ratios underflow and a result would not be finite."""
+_LEAF_KEYS = {"value", "unit", "symbol"}
+_LEAF_OPTIONAL = {"assumption", "note"}
+
+
+def _fields(kind: str, *names: str) -> dict[str, str]:
+    return dict.fromkeys(names, kind)
+
+
+_LINK = {
+    "mass": _MASS,
+    "com_distance": _LENGTH,
+    "com_angle": _ANGLE,
+    "com_side": _SIGN,
+    "inertia": _INERTIA,
+}
+_CYLINDER = {**_fields(_DIAMETER, "bore", "rod"), **_fields(_LENGTH, "min_length", "max_length")}
+_SCHEMA: dict[str, Any] = {
+    "gravity": (_POSITIVE, "m/s^2"),
+    "chain": {**_fields(_LENGTH, "l_01", "l_12", "l_23", "l_34"), "delta_L3": _ANGLE},
+    "links": dict.fromkeys(LINK_NAMES, _LINK),
+    "cylinders": {
+        "swing": {**_fields(_LENGTH, "l_0C1", "l_0H1"), "delta_BA": _ANGLE, **_CYLINDER},
+        "boom": {
+            **_fields(_LENGTH, "l_1C2", "l_1H2"),
+            **_fields(_ANGLE, "delta_L1", "delta_L2"),
+            **_CYLINDER,
+        },
+        "stick": {
+            **_fields(_LENGTH, "l_2C3", "l_2H3"),
+            **_fields(_ANGLE, "delta_BR1", "delta_BR2"),
+            **_CYLINDER,
+        },
+        "bucket": {
+            **_fields(_LENGTH, "l_3B1", "l_3B2", "l_B1H4", "l_B2H4", "l_C4B1"),
+            **_fields(_ANGLE, "delta_C1", "delta_C2", "delta_C3"),
+            **_CYLINDER,
+        },
+    },
+    "circuit": {"relief_pressure": _PRESSURE, "toggle_threshold": (_POSITIVE, "m/rad")},
+    "bucket": {"P_area": (_POSITIVE, "m^2"), **_fields(_LENGTH, "W_f", "W_r", "L_b")},
+    "soil": {"density": (_POSITIVE, "kg/m^3")},
+    "limits": dict.fromkeys(JOINT_NAMES, _LIMITS),
+    "drawing": _fields(_ANGLE, "swing_H1", "boom_H2", "stick_C3"),
+}
+
+
+class _Loader(_BASE_LOADER):  # type: ignore[misc,valid-type]
+    """The safe loader, with any float syntax, and duplicate keys refused."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        seen: dict[Any, int] = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            line = key_node.start_mark.line + 1
+            if isinstance(key, Hashable) and key in seen:
+                raise ParameterError(f"{short(key)}: duplicate key at lines {seen[key]} and {line}")
+            seen[key] = line
+        return super().construct_mapping(node, deep)
+
+
+# YAML 1.1 wants a sign and a dot in an exponent (1.2e+3); take any float syntax of YAML 1.2.
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."),
+)
+
+
+@dataclass(frozen=True)
+class Link:
+    """Mass properties of one link (Table 2) and its centre of mass (Table 1).
+
+    The centre of mass is at ``com_distance`` (m, l_(i-1)CGi) from the link's joint, in the
+    link's xy plane, at ``com_angle`` (rad, alpha_i) from its x axis, on the ``com_side``
+    (+1 or -1) of that axis. ``inertia`` (3x3, kg m^2) is about the centre of mass, in the
+    link frame.
+    """
+
+    mass: float
+    com_distance: float
+    com_angle: float
+    com_side: int
+    inertia: np.ndarray
+
+    @property
+    def com(self) -> np.ndarray:
+        """Centre of mass in the link frame (m)."""
+        a = self.com_side * self.com_angle
+        return self.com_distance * np.array([math.cos(a), math.sin(a), 0.0])
+
+
+@dataclass(frozen=True)
+class Parameters:
+    """A validated parameter file in SI units (m, rad, kg, kg m^2, kg/m^3, m/s^2).
+
+    ``chain``, ``cylinders[name]``, ``bucket`` and ``drawing`` are keyed by the file's names,
+    which follow the paper's symbols (``l_01``, ``delta_L3``, ``l_B1H4``, ...); each cylinder
+    also has ``bore`` and ``rod`` diameters and its ``min_length`` and ``max_length`` (m).
+    ``limits[joint]`` is (lower, upper) in rad; ``relief_pressure`` in Pa and
+    ``toggle_threshold`` in m/rad are the circuit's (assumptions). ``source`` is the file's
+    checked numbers in its own units, as ``{section: {key: {"value": number}}}``: all that
+    the xacro reads.
+    """
+
+    path: Path
+    source: dict[str, Any]
+    gravity: float
+    chain: dict[str, float]
+    links: dict[str, Link]
+    cylinders: dict[str, dict[str, float]]
+    bucket: dict[str, float]
+    soil_density: float
+    relief_pressure: float
+    toggle_threshold: float
+    limits: dict[str, tuple[float, float]]
+    drawing: dict[str, float]
+
+    @property
+    def lower_limits(self) -> np.ndarray:
+        """Lower joint limits theta1..theta4 (rad), an assumption of the parameter file."""
+        return np.array([self.limits[j][0] for j in JOINT_NAMES])
+
+    @property
+    def upper_limits(self) -> np.ndarray:
+        """Upper joint limits theta1..theta4 (rad), an assumption of the parameter file."""
+        return np.array([self.limits[j][1] for j in JOINT_NAMES])
+
+
+def urdf_dir() -> Path:
+    """The folder of the xacro and the default parameter file, shipped in the package."""
+    return Path(__file__).resolve().parent / "urdf"
+
+
+def default_parameter_file() -> Path:
+    """The paper's machine: ``mini_excavator.yaml`` beside the xacro."""
+    return urdf_dir() / "mini_excavator.yaml"
+
+
+def load_parameters(path: str | Path | None = None) -> Parameters:
+    """Read and check a parameter file (default: the paper's machine), returning SI values.
+
+    Raises ParameterError with one line naming the file, the field and the problem.
+    """
+    path = Path(path) if path is not None else default_parameter_file()
+    raw = _read_yaml(path)
+    where = f"{path}: "
+    try:
+        return _build(path, raw)
+    except ParameterError as error:
+        raise ParameterError(where + str(error)) from None
+
+
+def _read_yaml(path: Path) -> dict[str, Any]:
+    text = read_text(path, MAX_FILE_BYTES, "parameter file", ParameterError)
+    try:
+        _refuse_aliases(text)
+        raw = yaml.load(text, Loader=_Loader)  # a safe loader: no object tags
+    except yaml.YAMLError as error:
+        mark = getattr(error, "problem_mark", None)
+        line = f" at line {mark.line + 1}" if mark else ""
+        raise ParameterError(f"{path}: not valid YAML{line}") from None
+    except ParameterError as error:
+        raise ParameterError(f"{path}: {error}") from None
+    if not isinstance(raw, dict):
+        raise ParameterError(f"{path}: a parameter file is a YAML mapping")
+    return raw
+
+
+def _refuse_aliases(text: str) -> None:
+    """Refuse YAML anchors and aliases before anything is built: an alias "bomb" expands a
+    small file into gigabytes."""
+    for event in yaml.parse(text, Loader=_BASE_LOADER):
+        if isinstance(event, yaml.AliasEvent) or getattr(event, "anchor", None) is not None:
+            raise ParameterError(
+                f"line {event.start_mark.line + 1}: YAML anchors and aliases "
+                "are not allowed in a parameter file"
+            )
+
+
+def _build(path: Path, raw: dict[str, Any]) -> Parameters:
+    if raw.get("schema") != SCHEMA_VERSION:
+        raise ParameterError(f"schema: must be {SCHEMA_VERSION!r}, got {short(raw.get('schema'))}")
+    values = _section(_SCHEMA, {k: v for k, v in raw.items() if k != "schema"}, "")
+    links = {name: _link(values["links"][name], f"links.{name}") for name in LINK_NAMES}
+    for name, cylinder in values["cylinders"].items():
+        _check_cylinder(cylinder, f"cylinders.{name}")
+    return Parameters(
+        path=path,
+        source=_source(_SCHEMA, raw),
+        gravity=values["gravity"],
+        chain=values["chain"],
+        links=links,
+        cylinders=values["cylinders"],
+        bucket=values["bucket"],
+        soil_density=values["soil"]["density"],
+        relief_pressure=values["circuit"]["relief_pressure"],
+        toggle_threshold=values["circuit"]["toggle_threshold"],
+        limits=values["limits"],
+        drawing=values["drawing"],
+    )
+
+
+def _section(schema: dict[str, Any], raw: Any, where: str) -> dict[str, Any]:
+    if not isinstance(raw, dict):
+        raise ParameterError(f"{where.rstrip('.') or 'file'}: must be a mapping")
+    unknown = sorted(set(map(str, raw)) - set(schema))
+    if unknown:
+        raise ParameterError(f"{where}{short(unknown[0], quote=False)}: unknown key")
+    out = {}
+    for key, spec in schema.items():
+        if key not in raw:
+            raise ParameterError(f"{where}{key}: missing key")
+        if isinstance(spec, dict):
+            out[key] = _section(spec, raw[key], f"{where}{key}.")
+        else:
+            out[key] = _leaf(spec, raw[key], f"{where}{key}")
+    return out
+
+
+def _leaf(spec: str | tuple[str, str], raw: Any, where: str) -> Any:
+    kind, unit = spec if isinstance(spec, tuple) else (spec, _UNITS[spec])
+    if not isinstance(raw, dict):
+        raise ParameterError(f"{where}: must be a mapping with value, unit and symbol")
+    keys = set(map(str, raw))
+    if missing := sorted(_LEAF_KEYS - keys):
+        raise ParameterError(f"{where}.{missing[0]}: missing key")
+    if unknown := sorted(keys - _LEAF_KEYS - _LEAF_OPTIONAL):
+        raise ParameterError(f"{where}.{short(unknown[0], quote=False)}: unknown key")
+    if raw["unit"] != unit:
+        raise ParameterError(f"{where}.unit: must be {unit!r}, got {short(raw['unit'])}")
+    return _convert(kind, raw["value"], f"{where}.value")
+
+
+def _source(schema: dict[str, Any], raw: dict[str, Any]) -> dict[str, Any]:
+    """The numbers of a checked file, in its units, without its text: what the xacro reads."""
+    return {
+        key: _source(spec, raw[key]) if isinstance(spec, dict) else {"value": raw[key]["value"]}
+        for key, spec in schema.items()
+    }
+
+
+def _number(raw: Any, where: str, kind: str) -> float:
+    if isinstance(raw, bool) or not isinstance(raw, (int, float)):
+        raise ParameterError(f"{where}: must be a number, got {type(raw).__name__}")
+    if not math.isfinite(raw):
+        raise ParameterError(f"{where}: must be finite, got {raw}")
+    if abs(raw) > RANGES[kind]:
+        raise ParameterError(
+            f"{where}: {raw:g} is out of range: its magnitude is at most "
+            f"{RANGES[kind]:g}{_unit(kind)}"
+        )
+    return float(raw)
+
+
+def _unit(kind: str) -> str:
+    unit = _UNITS.get(kind, "1")
+    return "" if unit == "1" else f" {unit}"
+
+
+def _vector(raw: Any, size: int, where: str, kind: str) -> list[float]:
+    if not isinstance(raw, list) or len(raw) != size:
+        raise ParameterError(f"{where}: must be a list of {size} numbers")
+    return [_number(x, f"{where}[{i}]", kind) for i, x in enumerate(raw)]
+
+
+def _convert(kind: str, raw: Any, where: str) -> Any:
+    if kind == _INERTIA:
+        return _vector(raw, 6, where, kind)
+    if kind == _LIMITS:
+        lower, upper = _vector(raw, 2, where, kind)
+        if not lower < upper:
+            raise ParameterError(f"{where}: lower limit {lower} must be below upper {upper}")
+        return math.radians(lower), math.radians(upper)
+    value = _number(raw, where, kind)
+    if kind == _ANGLE:
+        return math.radians(value)
+    if kind == _SIGN:
+        if value not in (1.0, -1.0):
+            raise ParameterError(f"{where}: must be +1 or -1, got {raw}")
+        return int(value)
+    if value <= 0:
+        raise ParameterError(f"{where}: must be positive, got {raw}")
+    if value < SMALLEST[kind]:
+        raise ParameterError(
+            f"{where}: {value:g} is out of range: it is at least {SMALLEST[kind]:g}{_unit(kind)}"
+        )
+    return value * _SCALE.get(kind, 1.0)
+
+
+def _check_cylinder(cylinder: dict[str, float], where: str) -> None:
+    if not cylinder["rod"] < cylinder["bore"]:
+        raise ParameterError(
+            f"{where}.rod: the rod ({cylinder['rod'] * 1e3:g} mm) must be "
+            f"thinner than the bore ({cylinder['bore'] * 1e3:g} mm)"
+        )
+    if not cylinder["min_length"] < cylinder["max_length"]:
+        raise ParameterError(f"{where}.min_length: must be below max_length")
+
+
+def inertia_tensor(products: list[float]) -> np.ndarray:
+    """The 3x3 tensor of Table 2's [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] (kg m^2).
+
+    The table's products are read as the tensor's off-diagonal entries, the URDF convention:
+    ``I[0, 1] = Ixy``. This is the one place where that convention is applied.
+    """
+    ixx, iyy, izz, ixy, ixz, iyz = products
+    return np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+
+
+def _link(raw: dict[str, Any], where: str) -> Link:
+    inertia = inertia_tensor(raw["inertia"])
+    principal = np.linalg.eigvalsh(inertia)
+    if principal[0] <= 0:
+        raise ParameterError(
+            f"{where}.inertia: not positive definite "
+            f"(principal moments {np.round(principal, 6).tolist()})"
+        )
+    if principal[0] + principal[1] < principal[2] * (1 - 1e-12):
+        raise ParameterError(
+            f"{where}.inertia: principal moments "
+            f"{np.round(principal, 6).tolist()} break the triangle inequality"
+        )
+    return Link(raw["mass"], raw["com_distance"], raw["com_angle"], raw["com_side"], inertia)
