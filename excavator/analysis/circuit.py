@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from excavator.analysis.operation import Operation
+from excavator.frozen import Frozen
 from excavator.hydraulics.cylinders import CYLINDERS
 from excavator.hydraulics.forces import areas, per_cylinder
 from excavator.machine.parameters import Parameters
@@ -21,7 +22,7 @@ __all__ = ["Duty", "Feasibility", "Violation", "duty", "feasibility"]
 
 
 @dataclass(frozen=True)
-class Duty:
+class Duty(Frozen):
     """Per sample, (N, 4): ``pressure`` on the working side (Pa, >= 0), ``flow`` of oil into
     the working side (m^3/s; negative when the load drives oil out of it), ``power`` F dl/dt
     (W; negative when the load drives the cylinder), and the working side's ``area`` (m^2)."""
@@ -68,7 +69,7 @@ class Violation:
 
 
 @dataclass(frozen=True)
-class Feasibility:
+class Feasibility(Frozen):
     """Per sample, (N, 4): ``stroke`` how far the length is outside [min, max] (m, 0 inside),
     ``relief`` how far the pressure is above relief (Pa, 0 below), ``toggle`` how far |dl/dq|
     is under the toggle threshold (m/rad, 0 above)."""

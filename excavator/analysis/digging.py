@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from excavator.analysis.budget import require
+from excavator.frozen import Frozen
 from excavator.hydraulics.cylinders import cylinder_lengths
 from excavator.hydraulics.forces import relief_force_limits
 from excavator.machine.parameters import JOINT_NAMES, Parameters
@@ -27,7 +28,7 @@ takes the bucket position of largest force, which depends on how far the bucket 
 
 
 @dataclass(frozen=True)
-class DiggingForces:
+class DiggingForces(Frozen):
     """Tip forces (N) over joint angles (rad): ``breakout`` over the bucket angle
     ``bucket_angle``, and ``tearout`` over the stick angle ``stick_angle``; the maxima are
     ``bucket_breakout`` and ``arm_tearout``."""

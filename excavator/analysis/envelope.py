@@ -11,6 +11,7 @@ from excavator.analysis.budget import require
 from excavator.dynamics.algorithms import inverse_dynamics
 from excavator.dynamics.model import ExcavatorModel
 from excavator.errors import ExcavatorError
+from excavator.frozen import Frozen
 from excavator.hydraulics.cylinders import cylinder_lengths
 from excavator.hydraulics.forces import cylinder_forces
 
@@ -41,7 +42,7 @@ def static_forces(model: ExcavatorModel, q: np.ndarray) -> tuple[np.ndarray, np.
 
 
 @dataclass(frozen=True)
-class Envelope:
+class Envelope(Frozen):
     """Static cylinder forces (N) over a grid of poses: ``q`` (M, 4) rad and ``force``
     (M, 4). ``worst_push[k]`` and ``worst_pull[k]`` index the poses of cylinder k's largest
     push and pull."""
@@ -88,7 +89,7 @@ def envelope(model: ExcavatorModel, points: int = 100) -> Envelope:
 
 
 @dataclass(frozen=True)
-class EnvelopeExtremes:
+class EnvelopeExtremes(Frozen):
     """What an envelope's report needs, without its poses: ``poses`` in the grid; per
     cylinder k, the largest push ``push[k]`` (N) at pose ``push_q[k]`` (rad) and the most
     negative pull ``pull[k]`` at ``pull_q[k]``; ``heat[i, j, k]``, the largest |F| over the

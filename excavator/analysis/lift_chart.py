@@ -8,6 +8,7 @@ import numpy as np
 
 from excavator.analysis.envelope import static_forces
 from excavator.dynamics.model import ExcavatorModel
+from excavator.frozen import Frozen
 from excavator.hydraulics.cylinders import CYLINDERS
 from excavator.hydraulics.forces import relief_force_limits
 from excavator.kinematics.inverse import inverse_kinematics, reachable
@@ -21,7 +22,7 @@ LIFT_BUCKET_PITCH = -np.pi
 
 
 @dataclass(frozen=True)
-class LiftChart:
+class LiftChart(Frozen):
     """Hydraulic lift capacity (kg) at a grid of bucket-pin positions in the vertical plane
     ahead of the machine: ``capacity[i, j]`` at ``height[i]``, ``reach[j]`` (m, from the swing
     axis and the swing pin's height); nan where the pin cannot go. ``limit[i, j]`` names the

@@ -24,6 +24,7 @@ from excavator.analysis.budget import require
 from excavator.dynamics.algorithms import inverse_dynamics
 from excavator.dynamics.model import ExcavatorModel
 from excavator.errors import ExcavatorError, SampleError
+from excavator.frozen import Frozen
 from excavator.hydraulics.cylinders import cylinder_lengths, pose_lengths
 from excavator.hydraulics.forces import cylinder_forces, extension_rates
 from excavator.kinematics.frames import tip_force_torques
@@ -53,7 +54,7 @@ measured about 2.6 kB, rounded up."""
 
 
 @dataclass(frozen=True)
-class Operation:
+class Operation(Frozen):
     """A trajectory and what it costs, sample by sample.
 
     ``t`` (N,) in s. Each of the others is (N, 4), column k for joint/cylinder k (swing,
@@ -129,7 +130,7 @@ def _finish(
     if tip_force is not None:  # the soil pushes on the tip: the actuators add -J^T F
         tau = tau - tip_force_torques(model.params, q, tip_force)
     return Operation(
-        np.asarray(t, dtype=float),
+        np.array(t, dtype=float),
         q,
         qd,
         qdd,
@@ -154,7 +155,7 @@ def analyse(
     ``inverse_dynamics``), then cylinder lengths, rates and forces (eq. 19). ``tip_force``
     (3,) or (N, 3), in N in frame I, is an external force on the tooth tip, such as the
     soil's when digging: it enters as the generalized force J_tip^T F."""
-    q, qd, qdd = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q, qd, qdd))
+    q, qd, qdd = (np.array(x, dtype=float, ndmin=2) for x in (q, qd, qdd))  # our own copies
     cylinders = _in_chunks(model.threads, partial(_cylinders, model.params), q, qd)
     return _finish(model, method, tip_force, t, q, qd, qdd, *cylinders)
 

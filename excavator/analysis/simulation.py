@@ -19,6 +19,7 @@ from excavator.analysis.operation import Operation
 from excavator.dynamics.algorithms import forward_dynamics, inverse_dynamics
 from excavator.dynamics.model import ExcavatorModel
 from excavator.errors import ExcavatorError
+from excavator.frozen import Frozen
 from excavator.hydraulics.cylinders import cylinder_lengths
 from excavator.hydraulics.forces import cylinder_forces, extension_rates, relief_force_limits
 from excavator.kinematics.frames import link_poses
@@ -88,7 +89,7 @@ def integrate(
 
 
 @dataclass(frozen=True)
-class Reference:
+class Reference(Frozen):
     """A joint trajectory to track, sampled every dt: ``q``, ``qd``, ``qdd`` at the times
     ``(start + i) dt``. The controller reads it at the start of each step only (it holds its
     forces over the step), so no samples between steps are needed."""
@@ -141,7 +142,7 @@ class ComputedTorque:
 
 
 @dataclass(frozen=True)
-class Simulation:
+class Simulation(Frozen):
     """The simulated motion at ``t`` (N,) in s: ``q`` (rad), ``qd`` (rad/s), each (N, 4);
     ``force`` (N, 4), the cylinder forces (N) held over the step from each sample (the last
     repeats); ``tau`` (N, 4), the joint torques (N m) they apply at each sample; and

@@ -32,6 +32,7 @@ from excavator.analysis.budget import require
 from excavator.analysis.operation import STREAM_CHUNK, Operation, analyse
 from excavator.dynamics.model import ExcavatorModel
 from excavator.errors import ExcavatorError, SampleError
+from excavator.frozen import Frozen
 from excavator.kinematics.inverse import check_limits, inverse_pose
 from excavator.kinematics.rates import pose_rates
 from excavator.machine.parameters import Parameters
@@ -76,7 +77,7 @@ _TIP = ("fx", "fy", "fz")
 
 
 @dataclass(frozen=True)
-class TrajectoryFile:
+class TrajectoryFile(Frozen):
     """A parsed trajectory file: its ``form`` ("point" or "joints"), times ``t`` (N,) in s,
     ``values`` (N, 4) (x3, y3, z3, pitch or q1..q4) and ``tip_force`` (N, 3) or None."""
 

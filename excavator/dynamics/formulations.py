@@ -19,6 +19,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from excavator.frozen import Frozen
+
 __all__ = [
     "FORMULATIONS",
     "Chain",
@@ -38,7 +40,7 @@ _STEP = 1e-30  # complex step (rad)
 
 
 @dataclass(frozen=True)
-class Chain:
+class Chain(Frozen):
     """A serial chain of n revolute joints, read from a model at q = 0.
 
     Joint i sits at ``rotations[i]``, ``offsets[i]`` (m) in joint i-1's frame and turns about

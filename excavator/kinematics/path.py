@@ -10,6 +10,8 @@ import numpy as np
 if TYPE_CHECKING:
     pass
 
+from excavator.frozen import Frozen
+
 __all__ = ["BUCKET_PITCH", "MOVE_PERIOD", "PathSamples", "move_path"]
 
 
@@ -31,7 +33,7 @@ _OMEGA_X = 2 * _OMEGA_Z
 
 
 @dataclass(frozen=True)
-class PathSamples:
+class PathSamples(Frozen):
     """Point 3 in frame I at times ``t`` (s): position (m), velocity (m/s), acceleration (m/s^2).
 
     Arrays ``p``, ``pd``, ``pdd`` have shape (N, 3).

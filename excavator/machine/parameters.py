@@ -26,6 +26,7 @@ import numpy as np
 import yaml
 
 from excavator.errors import ParameterError
+from excavator.frozen import Frozen
 from excavator.machine.text import read_text, short
 
 __all__ = [
@@ -153,7 +154,7 @@ _Loader.add_implicit_resolver(
 
 
 @dataclass(frozen=True)
-class Link:
+class Link(Frozen):
     """Mass properties of one link (Table 2) and its centre of mass (Table 1).
 
     The centre of mass is at ``com_distance`` (m, l_(i-1)CGi) from the link's joint, in the

@@ -19,6 +19,7 @@ import pinocchio as pin
 from excavator.analysis.operation import Operation
 from excavator.dynamics.model import ExcavatorModel
 from excavator.errors import ExcavatorError
+from excavator.frozen import Frozen
 from excavator.hydraulics.cylinders import CYLINDERS
 from excavator.hydraulics.pins import pin_points
 from excavator.kinematics.frames import WORLD_FROM_PAPER, link_poses
@@ -99,7 +100,7 @@ LINK_ENDS = (("link_B1H4", "B1", "H4"), ("link_B2H4", "B2", "H4"))
 
 
 @dataclass(frozen=True)
-class Solid:
+class Solid(Frozen):
     """One drawn solid: a box (size = lengths x, y, z) or a cylinder along its y axis
     (size = height, radius), in metres, with world transforms (N, 4, 4) per frame and
     colours (N, 3) per frame (RGB in 0..1)."""
@@ -112,7 +113,7 @@ class Solid:
 
 
 @dataclass(frozen=True)
-class Scene:
+class Scene(Frozen):
     """Everything drawn, frame by frame at times ``t`` (s); ``path`` (M, 3) world points."""
 
     t: np.ndarray
