@@ -28,8 +28,9 @@ def test_the_top_level_is_small_and_every_name_resolves():
 
 def test_import_excavator_imports_no_pinocchio():
     code = "import sys, excavator; print('pinocchio' in sys.modules, 'numpy' in sys.modules)"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True).stdout.split()
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout.split()
     assert out == ["False", "False"]
 
 
@@ -39,8 +40,12 @@ def test_version_is_single_sourced():
 
 def test_results_cannot_be_written(loaded, move):
     sim_model = loaded
-    results = [move, excavator.envelope(sim_model, 3), excavator.digging_forces(loaded.params, 5),
-               excavator.lift_chart(loaded, np.array([2.0]), np.array([0.5]))]
+    results = [
+        move,
+        excavator.envelope(sim_model, 3),
+        excavator.digging_forces(loaded.params, 5),
+        excavator.lift_chart(loaded, np.array([2.0]), np.array([0.5])),
+    ]
     for result in results:
         arrays = {k: v for k, v in vars(result).items() if isinstance(v, np.ndarray)}
         assert arrays, type(result).__name__

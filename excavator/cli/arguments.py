@@ -71,7 +71,7 @@ def _number(check: Callable[[float], bool], what: str) -> Callable[[str], float]
     return parse
 
 
-def _numbers(count: int, parse: Callable[[str], float], what: str) -> Callable[[str], list]:
+def _numbers(count: int, parse: Callable[[str], float], what: str) -> Callable[[str], list[float]]:
     def parse_all(text: str) -> list[float]:
         parts = text.split(",")
         if len(parts) != count:
@@ -145,7 +145,7 @@ def _format(parser: argparse.ArgumentParser, *choices: str) -> None:
     )
 
 
-def _machine() -> argparse.ArgumentParser:
+def _machine() -> _Parser:
     common = _Parser(add_help=False)
     _params(common)
     load = common.add_mutually_exclusive_group()
@@ -426,7 +426,7 @@ def _parser() -> argparse.ArgumentParser:
         "(default: EXCAVATOR_MEMORY_BUDGET, else 2G)",
     )
     for name, (text, with_machine, arguments) in _SUBCOMMANDS.items():
-        parents = [machine, budget] if with_machine else [budget]
+        parents: list[_Parser] = [machine, budget] if with_machine else [budget]
         arguments(sub.add_parser(name, help=text, parents=parents))
     return parser
 

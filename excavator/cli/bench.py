@@ -12,15 +12,16 @@ import statistics
 import subprocess
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 import pinocchio as pin
 
 from excavator.analysis.operation import Operation, move_operation
 from excavator.dynamics.algorithms import formulation_chain, inverse_dynamics
-from excavator.dynamics.formulations import FORMULATIONS
+from excavator.dynamics.formulations import FORMULATIONS, Chain, PointMass
 from excavator.dynamics.model import ExcavatorModel
 
 __all__ = ["Row", "baselines_note", "benchmark", "format_rows"]
@@ -111,7 +112,7 @@ def _formulation_rows(model: ExcavatorModel, op: Operation, repeats: int) -> lis
                 section,
                 f"{name}, vectorised over the batch",
                 n,
-                lambda f=f: f(chain, op.q, op.qd, op.qdd, points),
+                partial(f, chain, op.q, op.qd, op.qdd, points),
                 loop,
                 repeats,
             )
@@ -121,13 +122,24 @@ def _formulation_rows(model: ExcavatorModel, op: Operation, repeats: int) -> lis
                 section,
                 f"{name}, one sample per call",
                 m,
-                lambda f=f: [f(chain, *s, points) for s in one_by_one],
+                partial(_each, f, chain, one_by_one, points),
                 loop,
                 repeats,
                 scale=m / n,
             )
         )
     return rows
+
+
+def _each(
+    f: Callable[..., object],
+    chain: Chain,
+    states: Sequence[tuple[np.ndarray, ...]],
+    points: list[PointMass],
+) -> None:
+    """``f`` on one state per call: the cost of a formulation from a Python loop."""
+    for state in states:
+        f(chain, *state, points)
 
 
 def _pipeline_row(model: ExcavatorModel, samples: int, repeats: int) -> Row:
@@ -143,9 +155,9 @@ def _pipeline_row(model: ExcavatorModel, samples: int, repeats: int) -> Row:
 
 
 def _startup_row(repeats: int) -> Row:
-    def process(*args: str) -> Callable[[], None]:
-        return lambda: subprocess.run(
-            [sys.executable, *args], stdout=subprocess.DEVNULL, check=True
+    def process(*args: str) -> Callable[[], object]:
+        return partial(
+            subprocess.run, [sys.executable, *args], stdout=subprocess.DEVNULL, check=True
         )
 
     return _paired(

@@ -13,10 +13,17 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from typing import TYPE_CHECKING, Any
 
 from excavator.errors import ExcavatorError
 from excavator.io.output import Outputs
+
+if TYPE_CHECKING:
+    from excavator.analysis.simulation import Reference, Simulation
+    from excavator.dynamics.model import ExcavatorModel
+    from excavator.io.tables import SimulationTotals
+    from excavator.machine.parameters import Parameters
 
 __all__ = ["COMMANDS"]
 
@@ -25,10 +32,11 @@ Failures = Sequence[str]
 
 def _load(args: argparse.Namespace) -> str | float:
     """The payload the machine options ask for: a rated heap, or --payload-mass."""
-    return args.payload if args.payload_mass is None else args.payload_mass
+    payload: str | float = args.payload if args.payload_mass is None else args.payload_mass
+    return payload
 
 
-def _model(args: argparse.Namespace):
+def _model(args: argparse.Namespace) -> ExcavatorModel:
     from excavator.dynamics.model import load_model
 
     return load_model(args.params, _load(args), args.soil_density)
@@ -150,13 +158,13 @@ def envelope(args: argparse.Namespace, outputs: Outputs) -> Failures:
 
     model = _model(args)
     out = outputs.open(args.output)
-    plot = None if args.plot is None else outputs.open(args.plot, binary=True)
+    plot = None if args.plot is None else outputs.open_binary(args.plot)
     result = envelope_extremes(model, args.grid)
     if plot is not None:
         from excavator.io.plots import plot_envelope
 
         plot_envelope(result, plot)
-    rows = []
+    rows: list[dict[str, Any]] = []
     for k, name in enumerate(CYLINDERS[1:], start=1):
         for kind, force, q in (
             ("push", result.push[k], result.push_q[k]),
@@ -190,10 +198,10 @@ def envelope(args: argparse.Namespace, outputs: Outputs) -> Failures:
     return ()
 
 
-def _summary(started: float) -> Callable[..., str]:
+def _summary(started: float) -> Callable[[SimulationTotals], str]:
     import time
 
-    def summary(totals) -> str:  # type: ignore[no-untyped-def]
+    def summary(totals: SimulationTotals) -> str:
         wall = max(time.perf_counter() - started, 1e-9)
         late = "" if totals.late is None else f"{1e3 * totals.late:.4f} mm at most after 1 s, "
         return (
@@ -239,7 +247,7 @@ def simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
         steps,
         args.integrator,
     )
-    kept: list = []
+    kept: list[Simulation] = []
     if html is not None:
         pieces = _kept(pieces, kept)
     title = (
@@ -257,13 +265,13 @@ def simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
     return ()
 
 
-def _reference(params, dt: float, steps: int, start: int, stop: int):  # type: ignore[no-untyped-def]
+def _reference(params: Parameters, dt: float, steps: int, start: int, stop: int) -> Reference:
     from excavator.analysis.simulation import move_reference
 
     return move_reference(params, dt, stop - 1, start)
 
 
-def _kept(pieces, kept: list):  # type: ignore[no-untyped-def]
+def _kept(pieces: Iterator[Simulation], kept: list[Simulation]) -> Iterator[Simulation]:
     for piece in pieces:
         kept.append(piece)
         yield piece
@@ -278,7 +286,7 @@ def plot(args: argparse.Namespace, outputs: Outputs) -> Failures:
     loaded = load_model(args.params, args.payload)
     empty = load_model(loaded.params, "none")
     args.folder.mkdir(parents=True, exist_ok=True)
-    streams = {name: outputs.open(args.folder / name, binary=True) for name in PLOT_NAMES}
+    streams = {name: outputs.open_binary(args.folder / name) for name in PLOT_NAMES}
     plot_all(
         loaded.params,
         move_operation(loaded),

@@ -8,12 +8,16 @@ enters every term as eq. 32 does.
 from __future__ import annotations
 
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
 from excavator.dynamics.model import ExcavatorModel
 from excavator.errors import ExcavatorError
+
+if TYPE_CHECKING:
+    from excavator.dynamics.formulations import Chain, PointMass
 
 __all__ = [
     "METHODS",
@@ -69,7 +73,7 @@ def inverse_dynamics(
     return tau.reshape(model.model.nv, -1).T  # (N, 4) even for N = 1, a view: no copy
 
 
-def formulation_chain(model: ExcavatorModel):
+def formulation_chain(model: ExcavatorModel) -> tuple[Chain, list[PointMass]]:
     """The model as a chain for the paper's formulations, and its payload as a point mass.
 
     Pinocchio folds the payload link into the bucket; here it is taken out again, so that it

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -58,7 +58,7 @@ class Chain(Frozen):
     gravity: np.ndarray
 
     @classmethod
-    def from_model(cls, model) -> Chain:
+    def from_model(cls, model: Any) -> Chain:
         """The chain of a ``pinocchio.Model`` whose joints are all revolute, in series."""
         axes = []
         for i, joint in enumerate(model.joints[1:], start=1):

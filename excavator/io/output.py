@@ -24,7 +24,7 @@ import sys
 import tempfile
 from pathlib import Path
 from types import TracebackType
-from typing import IO, Any
+from typing import IO, Any, BinaryIO, TextIO, cast
 
 from excavator.errors import OutputError
 
@@ -97,8 +97,8 @@ class _Atomic(_Entry):
         except FileNotFoundError:
             mode = 0o666 & ~_umask()  # as open() would make it, not mkstemp's 0600
         os.fchmod(fd, mode)
-        self.target = target
-        super().__init__(shown, binary, _NamedBuffer(fd, shown))
+        self.target, self.buffer = target, _NamedBuffer(fd, shown)
+        super().__init__(shown, binary, self.buffer)
 
     def prepare(self) -> None:
         super().prepare()
@@ -109,7 +109,7 @@ class _Atomic(_Entry):
 
     def commit(self) -> None:
         try:
-            self.raw.raw.close()
+            self.buffer.raw.close()
             os.replace(self.tmp, self.target)
         except OSError as error:
             self.discard()
@@ -161,11 +161,18 @@ class Outputs:
         """Say on stderr, once all is committed, that ``paths`` were written."""
         self._announced.extend(paths)
 
-    def open(self, path: Path | None, binary: bool = False) -> IO[Any]:
-        """A stream for ``path`` (None: stdout), text (UTF-8, ``\\n``) or ``binary``.
+    def open(self, path: Path | None) -> TextIO:
+        """A text stream (UTF-8, ``\\n``) for ``path`` (None: stdout).
 
         Raises OutputError, naming ``path``, when it cannot be written: a missing or
         read-only folder, a directory, a device without write permission."""
+        return cast(TextIO, self._open(path, binary=False))
+
+    def open_binary(self, path: Path) -> BinaryIO:
+        """A binary stream for ``path``, as ``open``; for pictures."""
+        return cast(BinaryIO, self._open(path, binary=True))
+
+    def _open(self, path: Path | None, binary: bool) -> IO[Any]:
         entry = _entry(path, binary)
         self._entries.append(entry)
         return entry.stream

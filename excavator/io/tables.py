@@ -18,7 +18,7 @@ import tempfile
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from functools import cached_property, partial
-from typing import TextIO
+from typing import TextIO, TypedDict
 
 import numpy as np
 
@@ -107,7 +107,17 @@ def _finite(matrix: np.ndarray, columns: tuple[str, ...]) -> np.ndarray:
     return matrix
 
 
-def peak_forces(op: Operation) -> list[dict[str, float | str | None]]:
+class PeakRow(TypedDict):
+    """One cylinder's peaks: push and pull (N) and the first times they are reached (s)."""
+
+    cylinder: str
+    push: float | None
+    t_push: float | None
+    pull: float | None
+    t_pull: float | None
+
+
+def peak_forces(op: Operation) -> list[PeakRow]:
     """Per cylinder: the peak push (largest F > 0) and pull (most negative F < 0), in N, and
     the first times (s) they are reached, to 1e-9 relative (the move repeats itself every
     1.5 s, so its peaks come in equal pairs); None where the cylinder never pushes, or never
@@ -190,8 +200,8 @@ class Totals:
                 if amount > seen[2]:
                     seen[1:] = [float(report.op.t[worst]), amount]
 
-    def peak_rows(self) -> list[dict[str, float | str | None]]:
-        rows = []
+    def peak_rows(self) -> list[PeakRow]:
+        rows: list[PeakRow] = []
         for name, (push, pull) in zip(CYLINDERS, self.peaks, strict=True):
             (f_push, t_push), (f_pull, t_pull) = push.result(), pull.result()
             rows.append(

@@ -3,6 +3,7 @@ bucket at a pitch, and the checks of reach and joint limits that come with it.""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
@@ -102,7 +103,7 @@ def _check_reach(
     p: np.ndarray, ahead: np.ndarray, r: np.ndarray, l12: float, l23: float, strict: bool
 ) -> np.ndarray:
     """Where point 3 is out of reach (N,); with ``strict``, a ReachError for the first."""
-    reasons = (
+    reasons: tuple[tuple[np.ndarray, Callable[[int], str]], ...] = (
         (~(ahead > 0), lambda i: "it is not ahead of the boom foot (point 1)"),
         (
             ~(r < l12 + l23),
@@ -138,4 +139,4 @@ def check_limits(params: Parameters, q: np.ndarray, strict: bool) -> np.ndarray:
             f"its limits [{np.degrees(lower[k]):.1f}, {np.degrees(upper[k]):.1f}] deg "
             f"(limits are an assumption of {params.path.name})",
         )
-    return bad.any(axis=1)
+    return np.asarray(bad.any(axis=1))

@@ -259,8 +259,8 @@ def _refuse_aliases(text: str) -> None:
     for event in yaml.parse(text, Loader=_BASE_LOADER):
         if isinstance(event, yaml.AliasEvent) or getattr(event, "anchor", None) is not None:
             raise ParameterError(
-                f"line {event.start_mark.line + 1}: YAML anchors and aliases "
-                "are not allowed in a parameter file"
+                f"line {event.start_mark.line + 1 if event.start_mark else '?'}: YAML anchors "
+                "and aliases are not allowed in a parameter file"
             )
 
 

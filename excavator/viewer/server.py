@@ -24,7 +24,7 @@ LOOPBACK = "127.0.0.1"
 
 
 def _exit_when_parent_goes() -> None:
-    while sys.stdin.buffer.read1(4096):  # empty at end of file: the parent has gone
+    while os.read(sys.stdin.fileno(), 4096):  # empty at end of file: the parent has gone
         pass
     os._exit(0)
 
@@ -33,7 +33,7 @@ def main() -> None:
     """Serve on loopback until standard input closes."""
     from meshcat.servers.zmqserver import ZMQWebSocketBridge
 
-    class LoopbackBridge(ZMQWebSocketBridge):  # type: ignore[misc]
+    class LoopbackBridge(ZMQWebSocketBridge):
         def make_app(self) -> Any:
             app = super().make_app()
             listen = app.listen
