@@ -61,7 +61,7 @@ BAD_FILES = [
     (_set(["chain", "l_01", "value"], float("nan")), "chain.l_01.value: must be finite"),
     (
         _set(["cylinders", "bucket", "l_B2H4", "value"], 0.9),
-        "cylinders.bucket: the six-bar linkage cannot close",
+        "cylinders.bucket: the bucket's six-bar linkage cannot close",
     ),
     (_set(["limits", "stick", "value"], [-179, 10]), "cylinders.stick: dead centre"),
     (_set(["schema"], "v0"), "schema: must be"),

@@ -23,7 +23,7 @@ from excavator.analysis.envelope import (
     envelope,
     envelope_extremes,
 )
-from excavator.analysis.lift_chart import LIFT_BUCKET_PITCH, LiftChart, lift_chart
+from excavator.analysis.lift_chart import CHART_HEIGHTS, CHART_REACHES, LiftChart, lift_chart
 from excavator.analysis.operation import (
     BYTES_PER_SAMPLE,
     CHUNK,
@@ -63,11 +63,12 @@ __all__ = [
     "BYTES_PER_POSE",
     "BYTES_PER_SAMPLE",
     "BYTES_PER_STEP",
+    "CHART_HEIGHTS",
+    "CHART_REACHES",
     "CHUNK",
     "DEFAULT_BUDGET",
     "ENVIRONMENT",
     "INTEGRATORS",
-    "LIFT_BUCKET_PITCH",
     "MAX_FILE_BYTES",
     "MIN_SAMPLES",
     "MIN_STEP",

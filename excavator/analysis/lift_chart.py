@@ -12,13 +12,15 @@ from excavator.frozen import Frozen
 from excavator.hydraulics.cylinders import CYLINDERS
 from excavator.hydraulics.forces import relief_force_limits
 from excavator.kinematics.inverse import inverse_kinematics, reachable
+from excavator.kinematics.path import BUCKET_PITCH
 from excavator.kinematics.rates import point3_jacobian
 
-__all__ = ["LIFT_BUCKET_PITCH", "LiftChart", "lift_chart"]
+__all__ = ["CHART_HEIGHTS", "CHART_REACHES", "LiftChart", "lift_chart"]
 
-
-LIFT_BUCKET_PITCH = -np.pi
-"""theta2 + theta3 + theta4 while lifting (rad): the bucket level, as in the move (eq. 39)."""
+CHART_REACHES = np.arange(1.0, 3.01, 0.25)
+"""Reaches (m) of the bucket pin from the swing axis in ``excavator lift-chart``: 1 to 3 m."""
+CHART_HEIGHTS = np.arange(2.0, -1.51, -0.25)
+"""Heights (m) of the bucket pin above the swing pin in ``excavator lift-chart``, top down."""
 
 
 @dataclass(frozen=True)
@@ -36,7 +38,8 @@ class LiftChart(Frozen):
 
 def lift_chart(model: ExcavatorModel, reach: np.ndarray, height: np.ndarray) -> LiftChart:
     """The largest load hanging from the bucket pin (point 3) that the boom and stick
-    cylinders hold at relief pressure, pushing (cap side) or pulling (rod side).
+    cylinders hold at relief pressure, pushing (cap side) or pulling (rod side), with the
+    bucket level as in the move (BUCKET_PITCH, eq. 39).
 
     A load m adds m g dy3/dq to the holding torques, so each cylinder's force is
     F = F_0 + m F_1: linear in m, and the capacity is the largest m within
@@ -47,9 +50,9 @@ def lift_chart(model: ExcavatorModel, reach: np.ndarray, height: np.ndarray) -> 
     points = np.column_stack([rr.ravel(), hh.ravel(), np.zeros(rr.size)])
     capacity = np.full(rr.size, np.nan)
     limit = np.full(rr.size, "", dtype=object)
-    inside = reachable(params, points, LIFT_BUCKET_PITCH)
+    inside = reachable(params, points, BUCKET_PITCH)
     if inside.any():
-        q = inverse_kinematics(params, points[inside], LIFT_BUCKET_PITCH)
+        q = inverse_kinematics(params, points[inside], BUCKET_PITCH)
         held, dl_dq = static_forces(model, q)
         per_kg = params.gravity * point3_jacobian(params, q)[:, 1, :] / dl_dq[:, :3]
         pull, push = relief_force_limits(params)

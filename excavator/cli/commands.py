@@ -109,12 +109,10 @@ def lift_chart(args: argparse.Namespace, outputs: Outputs) -> Failures:
 
     import numpy as np
 
-    from excavator.analysis.lift_chart import lift_chart
+    from excavator.analysis.lift_chart import CHART_HEIGHTS, CHART_REACHES, lift_chart
     from excavator.dynamics.model import load_model
 
-    chart = lift_chart(
-        load_model(args.params, "none"), np.arange(1.0, 3.01, 0.25), np.arange(2.0, -1.51, -0.25)
-    )
+    chart = lift_chart(load_model(args.params, "none"), CHART_REACHES, CHART_HEIGHTS)
     if args.format == "json":
         return _text(
             outputs,

@@ -21,6 +21,7 @@ CYLINDERS = JOINT_NAMES
 """Cylinder k acts on joint k: swing, boom, stick, bucket."""
 
 
+SIX_BAR_OPEN = "the bucket's six-bar linkage cannot close"
 DEAD_CENTRE_TOLERANCE = 1e-6
 """|dl/dq| (m/rad) below which a cylinder cannot hold a pose: dead centre or toggle."""
 
@@ -80,13 +81,10 @@ def _lengths(params: Parameters, pose: Pose) -> tuple[np.ndarray, np.ndarray, np
 
 
 def _require_assembly(closes: np.ndarray, q: np.ndarray) -> None:
+    """SingularPoseError at the first pose where the six-bar cannot close (eq. 28)."""
     if not closes.all():
         i = int(np.argmin(closes))
-        raise SingularPoseError(
-            i,
-            f"the bucket's six-bar linkage cannot close at bucket angle "
-            f"{np.degrees(q[i, 3]):.2f} deg",
-        )
+        raise SingularPoseError(i, f"{SIX_BAR_OPEN} at bucket angle {np.degrees(q[i, 3]):.2f} deg")
 
 
 def cylinder_lengths(params: Parameters, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -115,16 +113,17 @@ def check_geometry(params: Parameters, samples: int = 2001) -> None:
     q = params.lower_limits + s * (params.upper_limits - params.lower_limits)
     _, dl_dq, closes = _lengths(params, pose(q))
     where = f"{params.path}: "
-    if not closes.all():
-        i = int(np.argmin(closes))
+    try:
+        _require_assembly(closes, q)
+    except SingularPoseError as error:
         raise ParameterError(
-            f"{where}cylinders.bucket: the six-bar linkage cannot close at bucket angle "
-            f"{np.degrees(q[i, 3]):.2f} deg, inside limits.bucket"
-        )
+            f"{where}cylinders.bucket: {error.reason}, inside limits.bucket"
+        ) from None
     for k, name in enumerate(CYLINDERS):
         sign = np.sign(dl_dq[:, k])
-        if (np.abs(dl_dq[:, k]) < DEAD_CENTRE_TOLERANCE).any() or (sign != sign[0]).any():
-            i = int(np.argmax((sign != sign[0]) | (np.abs(dl_dq[:, k]) < DEAD_CENTRE_TOLERANCE)))
+        bad = (sign != sign[0]) | (np.abs(dl_dq[:, k]) < DEAD_CENTRE_TOLERANCE)
+        if bad.any():
+            i = int(np.argmax(bad))
             raise ParameterError(
                 f"{where}cylinders.{name}: dead centre at {name} angle "
                 f"{np.degrees(q[i, k]):.2f} deg, inside limits.{name}"

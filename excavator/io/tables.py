@@ -58,6 +58,9 @@ SIMULATION_COLUMNS = (
     "error",
 )
 _LITRES_PER_MINUTE = 60e3  # per m^3/s
+PEAK_TIE = 1e-9
+"""Peaks within this fraction of a cylinder's largest |F| are equal: the move repeats itself
+every 1.5 s, and the first of each equal pair is reported."""
 _BLOCK = 4096  # rows formatted and written at once: bounded memory, few writes
 
 
@@ -144,7 +147,7 @@ class _Peak:
 
     def add(self, t: np.ndarray, f: np.ndarray) -> None:
         self.scale = max(self.scale, float(np.abs(f).max()))
-        tie = 1e-9 * self.scale
+        tie = PEAK_TIE * self.scale
         signed = self.sign * f
         best = float(signed.max())
         if best > self.best + tie:

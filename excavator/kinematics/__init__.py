@@ -20,12 +20,19 @@ from excavator.kinematics.inverse import (
     reachable,
 )
 from excavator.kinematics.path import BUCKET_PITCH, MOVE_PERIOD, PathSamples, move_path
-from excavator.kinematics.rates import joint_rates, point3_drift, point3_jacobian, pose_rates
+from excavator.kinematics.rates import (
+    SINGULAR_TOLERANCE,
+    joint_rates,
+    point3_drift,
+    point3_jacobian,
+    pose_rates,
+)
 
 __all__ = [
     "BUCKET_PITCH",
     "MOVE_PERIOD",
     "POINT_FRAMES",
+    "SINGULAR_TOLERANCE",
     "WORLD_FROM_PAPER",
     "PathSamples",
     "Pose",

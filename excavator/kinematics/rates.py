@@ -16,7 +16,11 @@ if TYPE_CHECKING:
 from excavator.kinematics.inverse import Pose, boom_foot, pose
 from excavator.kinematics.path import _empty
 
-__all__ = ["joint_rates", "point3_drift", "point3_jacobian", "pose_rates"]
+__all__ = ["SINGULAR_TOLERANCE", "joint_rates", "point3_drift", "point3_jacobian", "pose_rates"]
+
+SINGULAR_TOLERANCE = 1e-9
+"""Below this (m^2 for the planar determinant, m for point 3's distance from the swing
+axis) the arm is singular: stretched, folded, or point 3 on the swing axis."""
 
 
 class _Arm(NamedTuple):
@@ -135,7 +139,7 @@ def pose_rates(
     (rad/s^2); the move operation keeps it still (eq. 39)."""
     q, arm = pose.q, _arm(params, pose)
     det = _planar_det(arm)
-    if (bad := (np.abs(det) < 1e-9) | (np.abs(arm.rho) < 1e-9)).any():
+    if (bad := (np.abs(det) < SINGULAR_TOLERANCE) | (np.abs(arm.rho) < SINGULAR_TOLERANCE)).any():
         i = int(np.argmax(bad))
         raise ReachError(
             i, "the arm is singular there (stretched, folded, or point 3 on the swing axis)"

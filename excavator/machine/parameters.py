@@ -82,6 +82,9 @@ RANGES = {
 """Largest magnitude of a value of each kind, in the file's units: lengths 100 m, angles
 360 deg, masses 10^6 kg, diameters 10^5 mm (100 m), pressures 10^4 MPa, inertia entries
 10^10 kg m^2 (10^6 kg at 100 m), and any other positive quantity 10^6 in its unit."""
+TRIANGLE_TOLERANCE = 1e-12
+"""Relative slack of the inertia's triangle inequality, I1 + I2 >= I3: a flat plate meets it
+with equality, which rounding must not turn into an error."""
 SMALLEST = {_LENGTH: 1e-6, _MASS: 1e-6, _DIAMETER: 1e-3, _PRESSURE: 1e-6, _POSITIVE: 1e-9}
 """Smallest positive value of each kind, in the file's units (1 um, 1 mg, 1 Pa, ...): below
 them, areas and ratios underflow and a result would not be finite."""
@@ -402,7 +405,7 @@ def _link(raw: dict[str, Any], where: str) -> Link:
             f"{where}.inertia: not positive definite "
             f"(principal moments {np.round(principal, 6).tolist()})"
         )
-    if principal[0] + principal[1] < principal[2] * (1 - 1e-12):
+    if principal[0] + principal[1] < principal[2] * (1 - TRIANGLE_TOLERANCE):
         raise ParameterError(
             f"{where}.inertia: principal moments "
             f"{np.round(principal, 6).tolist()} break the triangle inequality"
