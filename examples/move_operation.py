@@ -3,9 +3,13 @@
 Run: python examples/move_operation.py
 """
 
+import argparse
+
 import numpy as np
 
 import excavator
+
+argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args()
 
 for payload in ("sae", "none"):
     model = excavator.load_model(payload=payload)

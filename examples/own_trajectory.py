@@ -5,9 +5,13 @@ and their Jacobian (eqs. 20-29), extension rates and forces (eq. 19).
 Run: python examples/own_trajectory.py
 """
 
+import argparse
+
 import numpy as np
 
 import excavator
+
+argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args()
 
 model = excavator.load_model(payload="cece")
 t = np.linspace(0.0, 2.0, 201)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -59,3 +60,24 @@ def edited_params(tmp_path) -> Callable[[Callable[[dict[str, Any]], None]], Path
         return path
 
     return write
+
+
+@dataclass(frozen=True)
+class HandCircuit:
+    """The circuit by hand, from the parameter file's raw numbers (mm, MPa), not through the
+    package's parser: piston areas ``cap`` and ``annulus`` (m^2, each (4,), swing, boom,
+    stick, bucket) and the ``relief`` pressure (Pa)."""
+
+    cap: np.ndarray
+    annulus: np.ndarray
+    relief: float
+
+
+@pytest.fixture(scope="session")
+def by_hand() -> HandCircuit:
+    raw = yaml.safe_load(excavator.default_parameter_file().read_text(encoding="utf-8"))
+    cylinders = [raw["cylinders"][name] for name in ("swing", "boom", "stick", "bucket")]
+    bore = np.array([c["bore"]["value"] for c in cylinders]) / 1e3
+    rod = np.array([c["rod"]["value"] for c in cylinders]) / 1e3
+    relief = raw["circuit"]["relief_pressure"]["value"] * 1e6
+    return HandCircuit(np.pi / 4 * bore**2, np.pi / 4 * (bore**2 - rod**2), relief)

@@ -16,20 +16,10 @@ from excavator.cli.arguments import main
 from excavator.io.tables import Report, energies
 from excavator.kinematics.frames import WORLD_FROM_PAPER
 
-BORES_MM = {"swing": (60, 30), "boom": (70, 40), "stick": (60, 35), "bucket": (60, 35)}
 
-
-def _areas_by_hand():
-    cap = np.array([np.pi / 4 * (d / 1e3) ** 2 for d, _ in BORES_MM.values()])
-    annulus = np.array(
-        [np.pi / 4 * ((d / 1e3) ** 2 - (r / 1e3) ** 2) for d, r in BORES_MM.values()]
-    )
-    return cap, annulus
-
-
-def test_pressure_flow_and_power_follow_their_definitions(params, move):
+def test_pressure_flow_and_power_follow_their_definitions(params, move, by_hand):
     load = duty(params, move)
-    cap, annulus = _areas_by_hand()
+    cap, annulus = by_hand.cap, by_hand.annulus
     pushing = move.force >= 0
     working = np.where(pushing, cap, annulus)
     np.testing.assert_allclose(load.pressure * working, np.abs(move.force), rtol=1e-12)
@@ -47,9 +37,9 @@ def test_energy_over_a_period_balances(params, move):
     assert abs((delivered + returned).sum()) < 1e-9 * delivered.sum()
 
 
-def _tip_force_by_hand(params, q, joint, radius_from):
+def _tip_force_by_hand(params, by_hand, q, joint, radius_from):
     """Relief pressure x cap area x lever arm (differences of the drawn pin distance) / radius."""
-    cap, _ = _areas_by_hand()
+    cap = by_hand.cap
     h = 1e-6
     step = np.zeros(4)
     step[joint] = h
@@ -63,20 +53,22 @@ def _tip_force_by_hand(params, q, joint, radius_from):
     poses = excavator.kinematics.link_poses(params, q[None])
     tip = poses["bucket"][1][0] + poses["bucket"][0][0] @ [params.chain["l_34"], 0, 0]
     centre = poses[radius_from][1][0]
-    return 21e6 * cap[joint] * abs(lever) / np.linalg.norm(tip - centre)
+    return by_hand.relief * cap[joint] * abs(lever) / np.linalg.norm(tip - centre)
 
 
-def test_iso_6015_forces_at_one_pose_by_hand(capsys, params):
+def test_iso_6015_forces_at_one_pose_by_hand(capsys, params, by_hand):
     assert main(["digging-forces", "--format", "json", "--samples", "11"]) == 0
     result = json.loads(capsys.readouterr().out)
     breakout = result["breakout_curve"]
     q = np.array([0.3, 0.6, -1.6, np.radians(breakout["bucket_angle"][4])])
     assert breakout["force"][4] == pytest.approx(
-        _tip_force_by_hand(params, q, 3, "bucket"), rel=1e-7
+        _tip_force_by_hand(params, by_hand, q, 3, "bucket"), rel=1e-7
     )
     tearout = result["tearout_curve"]
     q = np.array([0.3, 0.6, np.radians(tearout["stick_angle"][7]), 0.0])
-    assert tearout["force"][7] == pytest.approx(_tip_force_by_hand(params, q, 2, "stick"), rel=1e-7)
+    assert tearout["force"][7] == pytest.approx(
+        _tip_force_by_hand(params, by_hand, q, 2, "stick"), rel=1e-7
+    )
     assert result["bucket_breakout"] == max(breakout["force"])
     assert result["arm_tearout"] == max(tearout["force"])
 
@@ -164,7 +156,7 @@ def test_envelope_worst_static_force_is_rnea_at_that_pose(loaded):
     assert np.abs(result.force[:, 0]).max() < 1e-9  # gravity is along the swing axis
 
 
-def test_lift_capacity_puts_the_limiting_cylinder_at_relief(unloaded):
+def test_lift_capacity_puts_the_limiting_cylinder_at_relief(unloaded, by_hand):
     params = unloaded.params
     chart = lift_chart(unloaded, np.array([2.0]), np.array([0.5]))
     mass = chart.capacity[0, 0]
@@ -178,8 +170,7 @@ def test_lift_capacity_puts_the_limiting_cylinder_at_relief(unloaded):
     tau = pin.rnea(model, data, q, np.zeros(4), np.zeros(4)) - jac.T @ (mass * model.gravity.linear)
     _, dl_dq = excavator.hydraulics.cylinder_lengths(params, q[None])
     force = tau / dl_dq[0]
-    cap, annulus = _areas_by_hand()
-    low, high = -21e6 * annulus, 21e6 * cap
+    low, high = -by_hand.relief * by_hand.annulus, by_hand.relief * by_hand.cap
     limiting = excavator.hydraulics.CYLINDERS.index(chart.limit[0, 0])
     assert min(abs(force[limiting] - high[limiting]), abs(force[limiting] - low[limiting])) < 1e-6
     for k in (1, 2):

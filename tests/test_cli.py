@@ -191,7 +191,19 @@ def test_forces_does_not_import_the_viewer_stack():
 
 
 def test_api_errors_are_excavator_errors():
-    assert issubclass(excavator.ReachError, ValueError)
+    """Every error the package raises for bad input is an ExcavatorError (and so a
+    ValueError, which is what callers that predate it catch)."""
+    for error in (
+        excavator.ParameterError,
+        excavator.ReachError,
+        excavator.SampleError,
+        excavator.SingularPoseError,
+        excavator.OutputError,
+    ):
+        assert issubclass(error, excavator.ExcavatorError)
+    assert issubclass(excavator.ExcavatorError, ValueError)
+    with pytest.raises(excavator.ExcavatorError, match="path sample 0: point 3"):
+        excavator.kinematics.inverse_kinematics(excavator.load_parameters(), [[9.0, 0.0, 0.0]])
 
 
 @pytest.mark.parametrize("method", ["rnea", "lagrange", "kane", "virtual-work"])

@@ -135,14 +135,13 @@ def test_an_unknown_payload_costs_tracking_error(loaded, unloaded):
     assert errors[1] > 100 * errors[0]
 
 
-def test_forces_are_saturated_at_relief(loaded):
+def test_forces_are_saturated_at_relief(loaded, by_hand):
     controller = ComputedTorque(loaded, kp=1e6, kd=0)
     reference = move_reference(loaded.params, 1e-3, 2)
     force = controller.forces(reference.q[0] + 0.3, reference.qd[0], reference.at(0.0))
-    cap = np.pi / 4 * np.array([0.06, 0.07, 0.06, 0.06]) ** 2
-    annulus = cap - np.pi / 4 * np.array([0.03, 0.04, 0.035, 0.035]) ** 2
-    assert ((np.isclose(force, 21e6 * cap)) | (np.isclose(force, -21e6 * annulus))).any()
-    assert (force <= 21e6 * cap + 1e-6).all() and (force >= -21e6 * annulus - 1e-6).all()
+    high, low = by_hand.relief * by_hand.cap, -by_hand.relief * by_hand.annulus
+    assert ((np.isclose(force, high)) | (np.isclose(force, low))).any()
+    assert (force <= high + 1e-6).all() and (force >= low - 1e-6).all()
 
 
 def test_tip_force_is_its_virtual_work(loaded, params, random_poses, rng):
