@@ -56,7 +56,7 @@ def test_own_trajectory_example_prints_its_boom_cylinder(unloaded):
     h = np.zeros(4)
     h[1] = 1e-6
     dl_dq = (boom_length(q + h) - boom_length(q - h)) / 2e-6
-    tau = np.array([pin.rnea(model.model, model.data, *x)[1] for x in zip(q, qd, qdd)])
+    tau = np.array([pin.rnea(model.model, model.data, *x)[1] for x in zip(q, qd, qdd, strict=True)])
     force = tau / dl_dq
     assert stroke == pytest.approx(np.ptp(boom_length(q)), abs=5e-4)
     assert push == pytest.approx(force.max() / 1e3, abs=5e-3)
