@@ -44,15 +44,22 @@ def test_the_pages_have_examples():
     assert "README.md" in pages and len(pages) >= 4
 
 
-@pytest.mark.parametrize(("page", "command", "expected"), EXAMPLES,
-                         ids=[f"{p}: {c[:50]}" for p, c, _ in EXAMPLES])
+@pytest.mark.parametrize(
+    ("page", "command", "expected"), EXAMPLES, ids=[f"{p}: {c[:50]}" for p, c, _ in EXAMPLES]
+)
 def test_console_example(page, command, expected):
     python = f"{sys.executable} -m excavator"
     shell = re.sub(r"(^|\| )excavator\b", lambda m: m.group(1) + python, command)
     shell = re.sub(r"^python\b", sys.executable, shell)
-    result = subprocess.run(["bash", "-o", "pipefail", "-c", shell + " 2>&1"], cwd=ROOT,
-                            capture_output=True, text=True, check=False, timeout=300,
-                            env={**os.environ, "COLUMNS": "100"})
+    result = subprocess.run(
+        ["bash", "-o", "pipefail", "-c", shell + " 2>&1"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=300,
+        env={**os.environ, "COLUMNS": "100"},
+    )
     actual = result.stdout.splitlines()
     assert _matches(expected.splitlines(), actual), "\n".join(actual)
 
@@ -60,8 +67,13 @@ def test_console_example(page, command, expected):
 def test_the_site_builds_with_warnings_as_errors(tmp_path):
     if shutil.which("mkdocs") is None and not os.environ.get("CI"):
         pytest.skip("mkdocs is not installed (the docs extra)")
-    result = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir",
-                             str(tmp_path / "site")], cwd=ROOT, capture_output=True, text=True,
-                            check=False, env={**os.environ, "DISABLE_MKDOCS_2_WARNING": "true"})
+    result = subprocess.run(
+        [sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(tmp_path / "site")],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=False,
+        env={**os.environ, "DISABLE_MKDOCS_2_WARNING": "true"},
+    )
     assert result.returncode == 0, result.stderr[-3000:]
     assert (tmp_path / "site" / "reference" / "cli" / "index.html").is_file()
