@@ -7,7 +7,7 @@ import pytest
 import excavator
 from excavator.kinematics.frames import WORLD_FROM_PAPER
 
-# READING-NOTES, "Numbers to check against": extremes over one period (deg).
+# The docs' conventions page, "Numbers the tests check" (from the paper's formulas): extremes over one period (deg).
 ANGLE_RANGES = [(-12.17, 12.17), (38.34, 48.67), (-128.55, -84.99), (-133.36, -100.12)]
 
 

@@ -13,8 +13,8 @@ def test_sae_j296_heaped_load_is_the_papers(params):
 
 def test_cece_heaped_load(params):
     load = excavator.bucket_load(params, "cece")
-    assert load.heaped_volume == pytest.approx(0.0617, abs=5e-5)  # READING-NOTES: 0.0617 m^3
-    assert load.mass == pytest.approx(74.08, abs=5e-3)  # READING-NOTES: 74.08 kg
+    assert load.heaped_volume == pytest.approx(0.0617, abs=5e-5)  # the conventions page: 0.0617 m^3
+    assert load.mass == pytest.approx(74.08, abs=5e-3)  # the conventions page: 74.08 kg
 
 
 def test_volumes_add_up_and_scale_with_density(params):

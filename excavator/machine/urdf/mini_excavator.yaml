@@ -108,7 +108,7 @@ bucket:
 soil:
   density: {value: 1200, unit: kg/m^3, symbol: ρ, note: "sandy loam (Quang, 2000)"}
 
-# Joint limits: not in the paper. They enclose the move operation (READING-NOTES ranges) with
+# Joint limits: not in the paper. They enclose the move operation (the ranges on the docs' conventions page) with
 # margin and stay clear of every cylinder's dead centre and of the six-bar's toggle.
 limits:
   swing: {value: [-60, 60], unit: deg, symbol: θ_1, assumption: "typical boom-swing range of a 1.5-2 t machine"}
