@@ -5,7 +5,8 @@ import pytest
 
 import excavator
 
-# The docs' conventions page, "Numbers the tests check" (from the paper's formulas): cylinder lengths over one period (m).
+# From the paper's formulas, as the docs' conventions page states them ("Numbers the tests
+# check"): cylinder lengths over one period (m).
 LENGTH_RANGES = [(0.883, 0.987), (1.065, 1.107), (1.227, 1.411), (1.082, 1.141)]
 CYLINDER_ENDS = [("C1", "H1"), ("C2", "H2"), ("C3", "H3"), ("C4", "H4")]
 

@@ -7,7 +7,8 @@ import pytest
 import excavator
 from excavator.kinematics.frames import WORLD_FROM_PAPER
 
-# The docs' conventions page, "Numbers the tests check" (from the paper's formulas): extremes over one period (deg).
+# From the paper's formulas, as the docs' conventions page states them ("Numbers the tests
+# check"): extremes over one period (deg).
 ANGLE_RANGES = [(-12.17, 12.17), (38.34, 48.67), (-128.55, -84.99), (-133.36, -100.12)]
 
 

@@ -17,7 +17,7 @@ import json
 import tempfile
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
-from functools import cached_property, partial
+from functools import partial
 from typing import TextIO, TypedDict
 
 import numpy as np
@@ -76,10 +76,6 @@ class Report:
     def of(cls, params: Parameters, op: Operation) -> Report:
         load = duty(params, op)
         return cls(op, load, feasibility(params, op, load))
-
-    @cached_property
-    def violations(self) -> list[Violation]:
-        return self.feasibility.violations(self.op.t)
 
 
 def _matrix(report: Report) -> np.ndarray:

@@ -45,8 +45,8 @@ def inverse_kinematics(
     """Joint angles (N, 4) in rad that put point 3 at ``p`` (N, 3) in frame I (eqs. 34-39).
 
     The swing angle is point 3's azimuth, theta1 = -atan2(z3, x3): eq. 36 as printed,
-    -atan(z3 / y3), is a misprint (the docs' conventions page). Elbow up, as in eqs. 37-38. The bucket
-    keeps theta2 + theta3 + theta4 = ``bucket_pitch`` (eq. 39: -pi). Raises ReachError
+    -atan(z3 / y3), is a misprint (the docs' conventions page). Elbow up, as in eqs. 37-38.
+    The bucket keeps theta2 + theta3 + theta4 = ``bucket_pitch`` (eq. 39: -pi). Raises ReachError
     naming the first sample that is out of reach or outside the joint limits.
     """
     return inverse_pose(params, p, bucket_pitch).q
