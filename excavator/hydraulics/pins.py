@@ -35,8 +35,9 @@ def _local_pins(params: Parameters, q: np.ndarray) -> dict[str, tuple[str, np.nd
     foot = chain["l_01"] * _dir(chain["delta_L3"])
     azimuth_h1 = d["swing_H1"]
     azimuth_c1 = azimuth_h1 - sw["delta_BA"]  # eq. 20: angle C1-0-H1 = theta1 + delta_BA
-    psi_c2 = d["boom_H2"] - np.pi / 2 + bm["delta_L1"] - bm["delta_L2"]  # eq. 22
-    phi_h3 = d["stick_C3"] - np.pi + st["delta_BR1"] + st["delta_BR2"]  # eq. 24
+    boom_h2, stick_c3 = bm["delta_L2"], np.pi - st["delta_BR1"]  # the deltas as drawn
+    psi_c2 = boom_h2 - np.pi / 2 + bm["delta_L1"] - bm["delta_L2"]  # eq. 22
+    phi_h3 = stick_c3 - np.pi + st["delta_BR1"] + st["delta_BR2"]  # eq. 24
     boom_tip = np.array([chain["l_12"], 0.0, 0.0])
     tip = np.array([chain["l_23"], 0.0, 0.0])
     b1 = tip + bk["l_3B1"] * _dir(np.pi - bk["delta_C1"])  # eq. 26: B1 on the stick
@@ -47,8 +48,8 @@ def _local_pins(params: Parameters, q: np.ndarray) -> dict[str, tuple[str, np.nd
         "C1": ("inertial", ones * (sw["l_0C1"] * _azimuth(azimuth_c1))),
         "H1": ("base", ones * (sw["l_0H1"] * _azimuth(azimuth_h1))),
         "C2": ("base", ones * (foot + bm["l_1C2"] * _dir(psi_c2))),
-        "H2": ("boom", ones * (bm["l_1H2"] * _dir(d["boom_H2"]))),
-        "C3": ("boom", ones * (boom_tip + st["l_2C3"] * _dir(d["stick_C3"]))),
+        "H2": ("boom", ones * (bm["l_1H2"] * _dir(boom_h2))),
+        "C3": ("boom", ones * (boom_tip + st["l_2C3"] * _dir(stick_c3))),
         "H3": ("stick", ones * (st["l_2H3"] * _dir(phi_h3))),
         "C4": ("stick", ones * c4),
         "B1": ("stick", ones * b1),

@@ -39,6 +39,8 @@ __all__ = [
 ]
 
 SCHEMA_VERSION = "excavator-parameters/1"
+PIN_SCHEMA = "excavator-pins/1"
+"""The schema of a pin file: the geometry as drawn (``excavator.machine.pin_form``)."""
 MAX_FILE_BYTES = 1_000_000
 """Largest parameter file read (bytes): the paper's is about 12 kB."""
 _BASE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's is ten times faster
@@ -130,7 +132,7 @@ _SCHEMA: dict[str, Any] = {
     "bucket": {"P_area": (_POSITIVE, "m^2"), **_fields(_LENGTH, "W_f", "W_r", "L_b")},
     "soil": {"density": (_POSITIVE, "kg/m^3")},
     "limits": dict.fromkeys(JOINT_NAMES, _LIMITS),
-    "drawing": _fields(_ANGLE, "swing_H1", "boom_H2", "stick_C3"),
+    "drawing": _fields(_ANGLE, "swing_H1"),
 }
 
 
@@ -229,12 +231,19 @@ def default_parameter_file() -> Path:
 def load_parameters(path: str | Path | None = None) -> Parameters:
     """Read and check a parameter file (default: the paper's machine), returning SI values.
 
+    The file is in the paper's form (``excavator-parameters/1``) or in the pin form
+    (``excavator-pins/1``: the geometry as the pin coordinates of a drawing).
+
     Raises ParameterError with one line naming the file, the field and the problem.
     """
     path = Path(path) if path is not None else default_parameter_file()
     raw = _read_yaml(path)
     where = f"{path}: "
     try:
+        if raw.get("schema") == PIN_SCHEMA:  # the machine as drawn: pins to the paper's form
+            from excavator.machine.pin_form import pins_to_paper
+
+            raw = pins_to_paper(raw)
         return _build(path, raw)
     except ParameterError as error:
         raise ParameterError(where + str(error)) from None

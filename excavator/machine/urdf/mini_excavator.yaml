@@ -116,11 +116,10 @@ limits:
   stick: {value: [-155, -30], unit: deg, symbol: θ_3, assumption: "stick from folded to reached-out; eq. 24 keeps α_BR inside (0, 180) deg"}
   bucket: {value: [-170, 0], unit: deg, symbol: θ_4, assumption: "bucket from full curl to in line with the stick; eqs. 26-28 close the six-bar linkage over it"}
 
-# Where the cylinder pins sit on their bodies, for drawing only. Eqs. 20-29 fix only the angle
-# between the two sides of each triangle; these fix one side's direction on its body, in the
-# body's frame, measured from its x axis (swing: about y, from x1 towards -z1; others: about z).
-# The other side follows from the paper's δ angles, so lengths and forces do not depend on them.
+# Where the swing cylinder's rod pin sits on the bracket, for drawing only. Eqs. 20-29 fix only
+# the angle between the two sides of each triangle. For the boom and the stick the split of
+# delta_L1 - delta_L2 and delta_BR1 + delta_BR2 places the pins (delta_L2: 1-H2 below the boom's
+# chord; delta_BR1: 2-C3 from the chord 2-1, a convention of ours, as the paper's Figure 2 is
+# lost); for the swing, this angle of 0-H1 on the bracket, about y from x1 towards -z1, does.
 drawing:
   swing_H1: {value: -71.91, unit: deg, symbol: "∠(x_1, 0H_1)", assumption: "lug on the bracket's side; puts C_1 behind the pin"}
-  boom_H2: {value: -16.73, unit: deg, symbol: "∠(x_2, 1H_2)", assumption: "rod lug under the boom chord"}
-  stick_C3: {value: 160.0, unit: deg, symbol: "∠(x_2, 2C_3)", assumption: "cylinder foot on top of the boom"}

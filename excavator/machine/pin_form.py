@@ -1,0 +1,370 @@
+"""The machine as it is drawn: pin coordinates in, the paper's lengths and angles out.
+
+A pin file (``schema: excavator-pins/1``) is a parameter file whose geometry is written as the
+2-D coordinates of every joint and pin on every body, as a side-view drawing or a CAD model
+gives them, instead of the paper's triangle sides and angles (Table 1, Figures 2 and 5, eqs.
+20-29 and 34-39). Each body's coordinates are in a frame of its own, with any origin and any
+rotation, in ``pins.unit`` (mm or m); the drawing faces forward to +x with y up. The swing
+cylinder is given in a plan view (x forward, y to the machine's left) at theta1 = 0.
+
+The bodies and their points (the paper's names):
+
+- ``swing`` (plan view): ``axis`` (the swing axis), ``C1`` (cylinder foot, on the house), ``H1``
+  (rod pin, on the swing bracket);
+- ``bracket`` (side view, x forward and y up: frame 1): ``swing_pin`` (point 0), ``boom_pin``
+  (point 1), ``C2`` (boom cylinder foot);
+- ``boom``: ``boom_pin``, ``stick_pin`` (point 2), ``H2`` (boom cylinder rod), ``C3`` (stick
+  cylinder foot);
+- ``stick``: ``stick_pin``, ``bucket_pin`` (point 3), ``H3`` (stick cylinder rod), ``C4``
+  (bucket cylinder foot), ``B1`` (the H-link's pin on the stick);
+- ``bucket``: ``bucket_pin``, ``tooth_tip`` (point 4), ``B2`` (the link's pin on the bucket);
+- ``link_B1H4`` and ``link_B2H4``: their two pins, ``B1``/``B2`` and ``H4``.
+
+The paper's Figure 2, which would show what each delta measures, is lost; eqs. 20-29 use
+delta_L1 - delta_L2 and delta_BR1 + delta_BR2 only. We read each delta as an angle on the
+drawing that makes eqs. 20, 22, 24 and 26 hold exactly (the labelled side view,
+``excavator draw``, shows them): delta_L3, of 0-1 above the horizontal; delta_L1, of 1-C2 from
+straight down, towards the front; delta_L2, of 1-H2 above the boom's chord 1-2; delta_BR1, of
+2-C3 from 2-1; delta_BR2, of 2-H3 from the stick's chord 2-3; delta_C1, of 3-B1 from 3-2;
+delta_C2, of 3-B2 from the bucket's chord 3-4; delta_C3, of B1-C4 from 3-B1 produced; and
+delta_BA, of 0-H1 from 0-C1 in the plan view. The drawing faces forward to +x with y up (the
+plan view: y to the machine's left); delta_BR1, delta_C1 and delta_C3 count clockwise from
+their reference line, all others counter-clockwise. With this reading the conversion is
+exact both ways. The one thing the equations leave free, the azimuth of H1 on
+the bracket, is the ``drawing`` section's ``swing_H1``.
+
+Centres of mass may be a point on the drawing (``com: [x, y]`` in the body's pin coordinates)
+and inertias radii of gyration about it (``gyration: [kx, ky, kz]``, m, along the paper's
+link axes: I = m k^2), instead of the paper's distance, angle and tensor.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from excavator.errors import ParameterError
+
+__all__ = ["PIN_SCHEMA", "paper_to_pins", "pins_to_paper"]
+
+from excavator.machine.parameters import PIN_SCHEMA
+from excavator.machine.parameters import SCHEMA_VERSION as PAPER_SCHEMA
+
+_UNITS = {"mm": 1e-3, "m": 1.0}
+BODIES = {
+    "swing": ("axis", "C1", "H1"),
+    "bracket": ("swing_pin", "boom_pin", "C2"),
+    "boom": ("boom_pin", "stick_pin", "H2", "C3"),
+    "stick": ("stick_pin", "bucket_pin", "H3", "C4", "B1"),
+    "bucket": ("bucket_pin", "tooth_tip", "B2"),
+    "link_B1H4": ("B1", "H4"),
+    "link_B2H4": ("B2", "H4"),
+}
+"""Each body's points, its joint first and the next joint second (the x axis of its frame)."""
+_LINK_BODY = {"base": "bracket", "boom": "boom", "stick": "stick", "bucket": "bucket"}
+_GEOMETRY = ("chain", "drawing")
+_TRIANGLES = {
+    "swing": ("l_0C1", "l_0H1", "delta_BA"),
+    "boom": ("l_1C2", "l_1H2", "delta_L1", "delta_L2"),
+    "stick": ("l_2C3", "l_2H3", "delta_BR1", "delta_BR2"),
+    "bucket": ("l_3B1", "l_3B2", "l_B1H4", "l_B2H4", "l_C4B1", "delta_C1", "delta_C2", "delta_C3"),
+}
+"""The geometry fields of each cylinder in the paper form (the rest, bores and strokes, stay)."""
+
+
+def _dir(angle: float) -> np.ndarray:
+    return np.array([math.cos(angle), math.sin(angle)])
+
+
+def _angle(v: np.ndarray) -> float:
+    return math.atan2(float(v[1]), float(v[0]))
+
+
+def _wrap(angle: float) -> float:
+    """``angle`` (rad) in (-pi, pi]."""
+    return math.pi - (math.pi - angle) % (2 * math.pi)
+
+
+def _leaf(value: Any, unit: str, symbol: str) -> dict[str, Any]:
+    return {"value": value, "unit": unit, "symbol": symbol}
+
+
+def _deg(angle: float) -> float:
+    return math.degrees(_wrap(angle))
+
+
+# -- pins -> paper -----------------------------------------------------------------------
+
+
+def _points(raw: Any, where: str) -> dict[str, dict[str, np.ndarray]]:
+    """The bodies' points in m, each in its body's own frame, checked."""
+    if not isinstance(raw, dict):
+        raise ParameterError(f"{where}: must be a mapping with unit and the bodies")
+    unit = raw.get("unit")
+    if unit not in _UNITS:
+        raise ParameterError(f"{where}.unit: must be 'mm' or 'm', got {unit!r}"[:120])
+    scale = _UNITS[unit]
+    unknown = sorted(set(map(str, raw)) - {"unit", *BODIES})
+    if unknown:
+        raise ParameterError(f"{where}.{unknown[0][:40]}: unknown body")
+    bodies = {}
+    for body, names in BODIES.items():
+        given = raw.get(body)
+        if not isinstance(given, dict):
+            raise ParameterError(f"{where}.{body}: missing body (its points: {', '.join(names)})")
+        extra = sorted(set(map(str, given)) - set(names))
+        if extra:
+            raise ParameterError(f"{where}.{body}.{extra[0][:40]}: unknown point")
+        bodies[body] = {n: _point(given.get(n), f"{where}.{body}.{n}") * scale for n in names}
+    return bodies
+
+
+def _point(raw: Any, where: str) -> np.ndarray:
+    if raw is None:
+        raise ParameterError(f"{where}: missing point")
+    if not (
+        isinstance(raw, list)
+        and len(raw) == 2
+        and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in raw)
+    ):
+        raise ParameterError(f"{where}: must be two numbers [x, y]")
+    point = np.array(raw, dtype=float)
+    if not np.isfinite(point).all() or np.abs(point).max() > 1e5:
+        raise ParameterError(f"{where}: coordinates must be finite, within 100 m")
+    return point
+
+
+class _Body:
+    """A body's points in the paper's frame of it: origin at its joint, x towards the next."""
+
+    def __init__(
+        self, points: dict[str, np.ndarray], names: tuple[str, ...], where: str, rotate: bool = True
+    ) -> None:
+        joint, after = points[names[0]], points[names[1]]
+        chord = after - joint
+        self.length = float(np.hypot(*chord))
+        if self.length < 1e-6:
+            raise ParameterError(f"{where}.{names[1]}: coincides with {names[0]}")
+        self.joint, self.angle = joint, (_angle(chord) if rotate else 0.0)
+        self.local = {n: self.to_local(p) for n, p in points.items()}
+
+    def to_local(self, point: np.ndarray) -> np.ndarray:
+        """A point of the drawing (m) in this body's paper frame (m)."""
+        c, s = math.cos(self.angle), math.sin(self.angle)
+        d = point - self.joint
+        return np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1]])
+
+    def polar(self, name: str, origin: str | None = None) -> tuple[float, float]:
+        """Distance (m) and angle (rad) of point ``name`` from ``origin`` (the joint)."""
+        v = self.local[name] - (self.local[origin] if origin else 0.0)
+        return float(np.hypot(*v)), _angle(v)
+
+
+def _geometry(bodies: dict[str, dict[str, np.ndarray]], where: str) -> dict[str, Any]:
+    """The paper's chain, cylinder triangles and drawing of the bodies' points."""
+    swing = _Body(bodies["swing"], ("axis", "H1"), f"{where}.swing", rotate=False)
+    bracket = _Body(bodies["bracket"], ("swing_pin", "boom_pin"), f"{where}.bracket", rotate=False)
+    boom = _Body(bodies["boom"], BODIES["boom"], f"{where}.boom")
+    stick = _Body(bodies["stick"], BODIES["stick"], f"{where}.stick")
+    bucket = _Body(bodies["bucket"], BODIES["bucket"], f"{where}.bucket")
+    l_0C1, az_c1 = swing.polar("C1")
+    l_0H1, az_h1 = swing.polar("H1")
+    l_01, delta_l3 = bracket.polar("boom_pin")
+    l_1C2, psi_c2 = bracket.polar("C2", "boom_pin")
+    l_1H2, delta_l2 = boom.polar("H2")
+    l_2C3, c3 = boom.polar("C3", "stick_pin")
+    delta_br1 = math.pi - c3
+    l_2H3, delta_br2 = stick.polar("H3")
+    l_3B1, b1 = stick.polar("B1", "bucket_pin")
+    delta_c1 = math.pi - b1
+    l_C4B1, c4 = stick.polar("C4", "B1")
+    l_3B2, delta_c2 = bucket.polar("B2")
+    links = {
+        name: _Body(bodies[name], BODIES[name], f"{where}.{name}").length
+        for name in ("link_B1H4", "link_B2H4")
+    }
+    return {
+        "chain": {
+            "l_01": l_01,
+            "delta_L3": delta_l3,
+            "l_12": boom.length,
+            "l_23": stick.length,
+            "l_34": bucket.length,
+        },
+        "cylinders": {
+            "swing": {"l_0C1": l_0C1, "l_0H1": l_0H1, "delta_BA": az_h1 - az_c1},
+            "boom": {
+                "l_1C2": l_1C2,
+                "l_1H2": l_1H2,
+                "delta_L1": psi_c2 + math.pi / 2,
+                "delta_L2": delta_l2,
+            },
+            "stick": {
+                "l_2C3": l_2C3,
+                "l_2H3": l_2H3,
+                "delta_BR1": delta_br1,
+                "delta_BR2": delta_br2,
+            },
+            "bucket": {
+                "l_3B1": l_3B1,
+                "l_3B2": l_3B2,
+                "l_B1H4": links["link_B1H4"],
+                "l_B2H4": links["link_B2H4"],
+                "l_C4B1": l_C4B1,
+                "delta_C1": delta_c1,
+                "delta_C2": delta_c2,
+                "delta_C3": math.pi - delta_c1 - c4,
+            },
+        },
+        "drawing": {"swing_H1": az_h1},
+        "_frames": {"base": bracket, "boom": boom, "stick": stick, "bucket": bucket},
+    }
+
+
+def _paper_leaf(key: str, value: float) -> dict[str, Any]:
+    if key.startswith("delta") or key == "swing_H1":
+        return _leaf(_deg(value), "deg", key)
+    return _leaf(value, "m", key)
+
+
+def _link_mass(link: str, raw: Any, frame: _Body, where: str) -> Any:
+    """A link's entry with a drawn centre of mass and radii of gyration turned into the
+    paper's distance, angle, side and inertia tensor (about the centre of mass)."""
+    if not isinstance(raw, dict) or not ({"com", "gyration"} & set(raw)):
+        return raw
+    out = {k: v for k, v in raw.items() if k not in ("com", "gyration")}
+    if "com" in raw:
+        com = raw["com"]
+        point = _point(com.get("value") if isinstance(com, dict) else None, f"{where}.com")
+        if not isinstance(com, dict) or com.get("unit") not in _UNITS:
+            raise ParameterError(f"{where}.com.unit: must be 'mm' or 'm'")
+        local = frame.to_local(point * _UNITS[com["unit"]])
+        distance, angle = float(np.hypot(*local)), _angle(local)
+        out["com_distance"] = _leaf(distance, "m", f"l_CG ({link})")
+        out["com_angle"] = _leaf(abs(math.degrees(angle)), "deg", f"alpha ({link})")
+        out["com_side"] = _leaf(1 if angle >= 0 else -1, "1", f"sign(alpha) ({link})")
+    if "gyration" in raw:
+        gyration = raw["gyration"]
+        radii = gyration.get("value") if isinstance(gyration, dict) else None
+        mass = out.get("mass", {}).get("value") if isinstance(out.get("mass"), dict) else None
+        if not (isinstance(radii, list) and len(radii) == 3 and isinstance(mass, (int, float))):
+            raise ParameterError(
+                f"{where}.gyration: must be three radii [kx, ky, kz] in m, with the link's mass"
+            )
+        out["inertia"] = _leaf(
+            [float(mass) * float(k) ** 2 for k in radii] + [0.0, 0.0, 0.0],
+            "kg m^2",
+            f"I ({link}, from radii of gyration)",
+        )
+    return out
+
+
+def pins_to_paper(raw: dict[str, Any], where: str = "pins") -> dict[str, Any]:
+    """The paper form (``excavator-parameters/1``) of a pin file's raw YAML mapping: the same
+    file with ``pins`` replaced by the paper's ``chain``, cylinder triangles and ``drawing``."""
+    if "pins" not in raw:
+        raise ParameterError("pins: missing key (a pin file's coordinates)")
+    bodies = _points(raw["pins"], where)
+    geometry = _geometry(bodies, where)
+    out: dict[str, Any] = {"schema": PAPER_SCHEMA}
+    for key, value in raw.items():
+        if key in ("schema", "pins"):
+            continue
+        out[key] = value
+    out["chain"] = {k: _paper_leaf(k, v) for k, v in geometry["chain"].items()}
+    cylinders = out.get("cylinders")
+    if not isinstance(cylinders, dict):
+        raise ParameterError("cylinders: must be a mapping (bores, rods and strokes)")
+    for name, fields in geometry["cylinders"].items():
+        given = cylinders.get(name)
+        if not isinstance(given, dict):
+            raise ParameterError(f"cylinders.{name}: missing key")
+        cylinders[name] = {**{k: _paper_leaf(k, v) for k, v in fields.items()}, **given}
+    out["drawing"] = {k: _paper_leaf(k, v) for k, v in geometry["drawing"].items()}
+    links = out.get("links")
+    if isinstance(links, dict):
+        for link in _LINK_BODY:
+            if link in links:
+                links[link] = _link_mass(
+                    link, links[link], geometry["_frames"][link], f"links.{link}"
+                )
+    return out
+
+
+# -- paper -> pins -----------------------------------------------------------------------
+
+
+def paper_points(
+    chain: dict[str, float], cylinders: dict[str, dict[str, float]], drawing: dict[str, float]
+) -> dict[str, dict[str, np.ndarray]]:
+    """Every body's points (m) in its paper frame, from the paper's values in SI (rad, m)."""
+    sw, bm, st, bk = (cylinders[n] for n in ("swing", "boom", "stick", "bucket"))
+    foot = chain["l_01"] * _dir(chain["delta_L3"])
+    az_h1 = drawing["swing_H1"]
+    stick_pin, bucket_pin = np.array([chain["l_12"], 0.0]), np.array([chain["l_23"], 0.0])
+    b1 = bucket_pin + bk["l_3B1"] * _dir(math.pi - bk["delta_C1"])
+    return {
+        "swing": {
+            "axis": np.zeros(2),
+            "C1": sw["l_0C1"] * _dir(az_h1 - sw["delta_BA"]),
+            "H1": sw["l_0H1"] * _dir(az_h1),
+        },
+        "bracket": {
+            "swing_pin": np.zeros(2),
+            "boom_pin": foot,
+            "C2": foot + bm["l_1C2"] * _dir(bm["delta_L1"] - math.pi / 2),
+        },
+        "boom": {
+            "boom_pin": np.zeros(2),
+            "stick_pin": stick_pin,
+            "H2": bm["l_1H2"] * _dir(bm["delta_L2"]),
+            "C3": stick_pin + st["l_2C3"] * _dir(math.pi - st["delta_BR1"]),
+        },
+        "stick": {
+            "stick_pin": np.zeros(2),
+            "bucket_pin": bucket_pin,
+            "H3": st["l_2H3"] * _dir(st["delta_BR2"]),
+            "C4": b1 + bk["l_C4B1"] * _dir(math.pi - bk["delta_C1"] - bk["delta_C3"]),
+            "B1": b1,
+        },
+        "bucket": {
+            "bucket_pin": np.zeros(2),
+            "tooth_tip": np.array([chain["l_34"], 0.0]),
+            "B2": bk["l_3B2"] * _dir(bk["delta_C2"]),
+        },
+        "link_B1H4": {"B1": np.zeros(2), "H4": np.array([bk["l_B1H4"], 0.0])},
+        "link_B2H4": {"B2": np.zeros(2), "H4": np.array([bk["l_B2H4"], 0.0])},
+    }
+
+
+def paper_to_pins(
+    raw: dict[str, Any],
+    chain: dict[str, float],
+    cylinders: dict[str, dict[str, float]],
+    drawing: dict[str, float],
+    unit: str = "mm",
+) -> dict[str, Any]:
+    """The pin form of a paper-form file's raw mapping, given its checked SI values: the
+    geometry becomes ``pins`` (in ``unit``), everything else is kept as written."""
+    scale = _UNITS[unit]
+    points = paper_points(chain, cylinders, drawing)
+    out: dict[str, Any] = {"schema": PIN_SCHEMA}
+    out["pins"] = {
+        "unit": unit,
+        **{
+            body: {n: [float(x / scale) for x in p] for n, p in pts.items()}
+            for body, pts in points.items()
+        },
+    }
+    for key, value in raw.items():
+        if key in ("schema", *_GEOMETRY):
+            continue
+        if key == "cylinders":
+            value = {
+                name: {k: v for k, v in fields.items() if k not in _TRIANGLES[name]}
+                for name, fields in value.items()
+            }
+        out[key] = value
+    return out
