@@ -389,6 +389,45 @@ def _play(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def _convert(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("file", metavar="FILE", type=Path, help="a parameter file, either form")
+    parser.add_argument(
+        "--to",
+        choices=("paper", "pins"),
+        required=True,
+        help="the paper's lengths and angles, or pin coordinates",
+    )
+    parser.add_argument(
+        "--unit",
+        choices=("mm", "m"),
+        default="mm",
+        help="unit of the pin coordinates (default: mm)",
+    )
+    _output(parser)
+
+
+def _pose(text: str) -> list[float]:
+    return _numbers(4, _angle, "four joint angles in deg")(text)
+
+
+def _draw(parser: argparse.ArgumentParser) -> None:
+    _params(parser)
+    parser.add_argument(
+        "--pose",
+        metavar="DEG,DEG,DEG,DEG",
+        type=_pose,
+        help="joint angles theta1..theta4 in deg (default: the middle of the "
+        "joint limits, swing 0)",
+    )
+    parser.add_argument(
+        "--output",
+        metavar="FILE",
+        type=Path,
+        required=True,
+        help="the drawing: FILE.svg or FILE.png",
+    )
+
+
 # name: (help, takes the machine options, adds its own arguments)
 _SUBCOMMANDS: dict[str, tuple[str, bool, Callable[[argparse.ArgumentParser], None]]] = {
     "forces": ("cylinder-force table of the loaded move operation", True, _forces),
@@ -405,6 +444,12 @@ _SUBCOMMANDS: dict[str, tuple[str, bool, Callable[[argparse.ArgumentParser], Non
         _plot,
     ),
     "bench": ("benchmark the formulations, pipeline and start-up", False, _bench),
+    "convert": ("a parameter file in the paper's form or as pin coordinates", False, _convert),
+    "draw": (
+        "the labelled side view of a machine, as SVG or PNG (needs the [plot] extra)",
+        False,
+        _draw,
+    ),
 }
 
 

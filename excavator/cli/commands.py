@@ -367,6 +367,33 @@ def bench(args: argparse.Namespace, outputs: Outputs) -> Failures:
     )
 
 
+def convert(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    from excavator.machine.pin_form import converted
+
+    return _text(outputs, args, converted(args.file, args.to, args.unit))
+
+
+def draw(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    import numpy as np
+
+    from excavator.machine.parameters import load_parameters
+
+    fmt = args.output.suffix.lower().lstrip(".")
+    if fmt not in ("svg", "png"):
+        raise ExcavatorError(f"{args.output}: the drawing is written as .svg or .png")
+    params = load_parameters(args.params)
+    middle = (params.lower_limits + params.upper_limits) / 2
+    q = np.array([0.0, *middle[1:]]) if args.pose is None else np.radians(args.pose)
+    from excavator.hydraulics.cylinders import cylinder_lengths
+
+    cylinder_lengths(params, q[None])  # the six-bar must assemble at the pose
+    from excavator.io.drawing import save, side_view
+
+    save(side_view(params, q), outputs.open_binary(args.output), fmt)
+    outputs.announce(args.output)
+    return ()
+
+
 COMMANDS = {
     "forces": forces,
     "urdf": urdf,
@@ -378,5 +405,7 @@ COMMANDS = {
     "envelope": envelope,
     "plot": plot,
     "simulate": simulate,
+    "convert": convert,
+    "draw": draw,
 }
 """Command name -> function(args) -> str | Output."""

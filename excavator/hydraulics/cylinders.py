@@ -21,7 +21,7 @@ CYLINDERS = JOINT_NAMES
 """Cylinder k acts on joint k: swing, boom, stick, bucket."""
 
 
-SIX_BAR_OPEN = "the bucket's six-bar linkage cannot close"
+SIX_BAR_OPEN = "the bucket's six-bar linkage cannot close (links B1-H4 and B2-H4 cannot meet)"
 DEAD_CENTRE_TOLERANCE = 1e-6
 """|dl/dq| (m/rad) below which a cylinder cannot hold a pose: dead centre or toggle."""
 

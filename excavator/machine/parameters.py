@@ -237,7 +237,7 @@ def load_parameters(path: str | Path | None = None) -> Parameters:
     Raises ParameterError with one line naming the file, the field and the problem.
     """
     path = Path(path) if path is not None else default_parameter_file()
-    raw = _read_yaml(path)
+    raw = read_yaml(path)
     where = f"{path}: "
     try:
         if raw.get("schema") == PIN_SCHEMA:  # the machine as drawn: pins to the paper's form
@@ -249,7 +249,7 @@ def load_parameters(path: str | Path | None = None) -> Parameters:
         raise ParameterError(where + str(error)) from None
 
 
-def _read_yaml(path: Path) -> dict[str, Any]:
+def read_yaml(path: Path) -> dict[str, Any]:
     text = read_text(path, MAX_FILE_BYTES, "parameter file", ParameterError)
     try:
         _refuse_aliases(text)
