@@ -81,8 +81,9 @@ def _points(params: Parameters, q: np.ndarray) -> dict[str, np.ndarray]:
     """Side-view points (m, frame 1: x forward, y up) at ``q`` with the swing at 0."""
     side = np.array([[0.0, *q[1:]]])
     poses = link_poses(params, side)
-    points = {name: p[0, :2] for name, p in pin_points(params, side).items()
-              if name not in ("C1", "H1")}  # the swing cylinder is in the plan view
+    points = {
+        name: p[0, :2] for name, p in pin_points(params, side).items() if name not in ("C1", "H1")
+    }  # the swing cylinder is in the plan view
     points["0"] = np.zeros(2)
     for k, link in enumerate(("boom", "stick", "bucket"), start=1):
         points[str(k)] = poses[link][1][0, :2]
