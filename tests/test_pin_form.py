@@ -161,6 +161,11 @@ BAD_PINS = [
     ),
     (lambda r: r["pins"]["link_B1H4"].update(H4=[1.0, 0.0]), "links B1-H4 and B2-H4 cannot meet"),
     (lambda r: r["pins"]["bucket"].update(B2="here"), "pins.bucket.B2: must be two numbers"),
+    (
+        lambda r: r["cylinders"]["boom"].update(l_1C2=RAW["cylinders"]["boom"]["l_1C2"]),
+        "cylinders.boom.l_1C2: not in a pin file",
+    ),
+    (lambda r: r.update(chain=RAW["chain"]), "chain: not in a pin file"),
 ]
 
 

@@ -279,9 +279,10 @@ def pins_to_paper(raw: dict[str, Any], where: str = "pins") -> dict[str, Any]:
     geometry = _geometry(bodies, where)
     out: dict[str, Any] = {"schema": PAPER_SCHEMA}
     for key, value in raw.items():
-        if key in ("schema", "pins"):
-            continue
-        out[key] = value
+        if key in _GEOMETRY:
+            raise ParameterError(f"{key}: not in a pin file, whose pins give the geometry")
+        if key not in ("schema", "pins"):
+            out[key] = value
     out["chain"] = {k: _paper_leaf(k, v) for k, v in geometry["chain"].items()}
     cylinders = out.get("cylinders")
     if not isinstance(cylinders, dict):
@@ -290,6 +291,10 @@ def pins_to_paper(raw: dict[str, Any], where: str = "pins") -> dict[str, Any]:
         given = cylinders.get(name)
         if not isinstance(given, dict):
             raise ParameterError(f"cylinders.{name}: missing key")
+        if twice := sorted(set(fields) & set(map(str, given))):
+            raise ParameterError(
+                f"cylinders.{name}.{twice[0]}: not in a pin file, whose pins give the geometry"
+            )
         cylinders[name] = {**{k: _paper_leaf(k, v) for k, v in fields.items()}, **given}
     out["drawing"] = {k: _paper_leaf(k, v) for k, v in geometry["drawing"].items()}
     links = out.get("links")
