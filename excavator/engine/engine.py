@@ -1,0 +1,253 @@
+"""The step engine: the machine's dynamics, cylinders, controller and integrator as casadi
+functions, generated as C, compiled once per machine and cached; uncompiled where there is no
+compiler.
+
+``build_engine(model)`` makes, for the model's machine:
+
+- ``inverse_dynamics(q, qd, qdd, payload)`` (N m), ``mass_matrix(q, payload)`` (kg m^2) and
+  ``forward_dynamics(q, qd, tau, payload)`` (rad/s^2), the payload (kg) a runtime input;
+- ``cylinders(q)``: lengths (m) and dl/dq (m/rad) of eqs. 20-29;
+- ``rollout(x, q_ref, qd_ref, qdd_ref, plant_payload, controller_payload, kp, kd, dt)``:
+  ``CHUNK`` steps of the computed-torque controller of ``excavator.analysis.simulation``
+  (saturated at relief, held over each step) and RK4, in one call: the states after each
+  step (8, CHUNK) and the forces held over it (4, CHUNK).
+
+The compiled library is cached in ``$XDG_CACHE_HOME/excavator`` (``~/.cache/excavator``),
+keyed by a hash of everything it is built from: the links' placements, masses and inertias,
+the cylinders' geometry and relief limits, the chunk and the casadi version. It is written
+atomically, and an entry that will not load is built again. ``EXCAVATOR_NO_COMPILER=1``, or no
+C compiler on the PATH, runs the same functions uncompiled, with one line on stderr saying so.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from excavator.dynamics.algorithms import formulation_chain
+from excavator.dynamics.formulations import Chain, PointMass
+from excavator.dynamics.model import ExcavatorModel
+from excavator.engine import symbolic
+from excavator.hydraulics.forces import relief_force_limits
+
+__all__ = ["CHUNK", "NO_COMPILER", "Engine", "build_engine", "cache_folder", "rollout"]
+
+CHUNK = 250
+"""Steps per rollout call: a longer run calls the rollout again from where it stopped."""
+NO_COMPILER = "EXCAVATOR_NO_COMPILER"
+"""Set to 1 to run the engine uncompiled even where a compiler is found."""
+FUNCTIONS = ("inverse_dynamics", "mass_matrix", "forward_dynamics", "cylinders", "rollout")
+
+
+@dataclass(frozen=True)
+class Engine:
+    """The casadi functions of one machine (module docstring), and whether they are compiled."""
+
+    functions: dict[str, Any]
+    compiled: bool
+    library: Path | None
+
+    def __getattr__(self, name: str) -> Any:
+        try:
+            return self.functions[name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+
+def _payload(chain: Chain, points: list[PointMass]) -> PointMass:
+    """Where the payload sits (eq. 32: the bucket's centre of mass), its mass left to runtime."""
+    if points:
+        return points[0]
+    bucket = len(chain.masses) - 1
+    return PointMass(bucket, chain.levers[bucket], 0.0)
+
+
+def _functions(model: ExcavatorModel) -> dict[str, Any]:
+    chain, points = formulation_chain(model)
+    payload = _payload(chain, points)
+    sym = ca.SX.sym
+    q, qd, qdd, tau, mass = sym("q", 4), sym("qd", 4), sym("qdd", 4), sym("tau", 4), sym("m")
+    length, dl_dq = symbolic.cylinder_lengths(model.params, q)
+    functions = {
+        "inverse_dynamics": ca.Function(
+            "inverse_dynamics",
+            [q, qd, qdd, mass],
+            [symbolic.inverse_dynamics(chain, payload, q, qd, qdd, mass)],
+        ),
+        "mass_matrix": ca.Function(
+            "mass_matrix", [q, mass], [symbolic.mass_matrix(chain, payload, q, mass)]
+        ),
+        "forward_dynamics": ca.Function(
+            "forward_dynamics",
+            [q, qd, tau, mass],
+            [symbolic.forward_dynamics(chain, payload, q, qd, tau, mass)],
+        ),
+        "cylinders": ca.Function("cylinders", [q], [length, dl_dq]),
+    }
+    functions["rollout"] = _rollout(model, chain, payload, functions)
+    return functions
+
+
+def _rollout(
+    model: ExcavatorModel, chain: Chain, payload: PointMass, functions: dict[str, Any]
+) -> Any:
+    """CHUNK steps of control and RK4 as one function (casadi's mapaccum)."""
+    sym = ca.SX.sym
+    x, ref_q, ref_qd, ref_qdd = sym("x", 8), sym("q_ref", 4), sym("qd_ref", 4), sym("qdd_ref", 4)
+    plant, controller, kp, kd, dt = sym("plant"), sym("ctrl"), sym("kp"), sym("kd"), sym("dt")
+    low, high = relief_force_limits(model.params)
+    q, qd = x[:4], x[4:]
+    command = ref_qdd + kd * (ref_qd - qd) + kp * (ref_q - q)
+    torque = functions["inverse_dynamics"](q, qd, command, controller)
+    _, dl_dq = functions["cylinders"](q)
+    force = ca.fmin(ca.fmax(torque / dl_dq, low), high)
+
+    def f(state: Any) -> Any:
+        _, lever = functions["cylinders"](state[:4])
+        accel = functions["forward_dynamics"](state[:4], state[4:], force * lever, plant)
+        return ca.vertcat(state[4:], accel)
+
+    k1 = f(x)
+    k2 = f(x + dt / 2 * k1)
+    k3 = f(x + dt / 2 * k2)
+    k4 = f(x + dt * k3)
+    after = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    step = ca.Function(
+        "step", [x, ref_q, ref_qd, ref_qdd, plant, controller, kp, kd, dt], [after, force]
+    )
+    return step.mapaccum("rollout", CHUNK, [0], [0])
+
+
+def cache_folder() -> Path:
+    """Where compiled engines are kept: ``$XDG_CACHE_HOME/excavator``, else ``~/.cache``."""
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "excavator"
+
+
+def _key(model: ExcavatorModel) -> str:
+    chain, _ = formulation_chain(model)
+    digest = hashlib.sha256()
+    for array in (
+        chain.rotations,
+        chain.offsets,
+        chain.axes,
+        chain.masses,
+        chain.levers,
+        chain.inertias,
+        chain.gravity,
+        *relief_force_limits(model.params),
+    ):
+        digest.update(np.ascontiguousarray(array, dtype=float).tobytes())
+    cylinders = sorted((c, k, v) for c, f in model.params.cylinders.items() for k, v in f.items())
+    digest.update(repr((cylinders, CHUNK, ca.CasadiMeta.version())).encode())
+    digest.update(Path(symbolic.__file__).read_bytes())  # a change of the equations, too
+    return digest.hexdigest()[:20]
+
+
+def _compiler() -> str | None:
+    if os.environ.get(NO_COMPILER, "") not in ("", "0"):
+        return None
+    return shutil.which("cc") or shutil.which("gcc")
+
+
+def _compile(functions: dict[str, Any], library: Path, compiler: str) -> None:
+    """Generate the functions' C, compile it into ``library``, atomically."""
+    library.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(dir=library.parent) as folder:
+        generator = ca.CodeGenerator("engine.c", {"with_header": False})
+        for name in FUNCTIONS:
+            generator.add(functions[name])
+        generator.generate(folder + os.sep)
+        built = Path(folder) / library.name
+        subprocess.run(
+            [compiler, "-O1", "-shared", "-fPIC", "-o", str(built), str(Path(folder) / "engine.c")],
+            check=True,
+            capture_output=True,
+        )
+        digest = Path(folder) / "digest"
+        digest.write_text(_digest(built))
+        os.replace(built, library)  # a new file: a library mapped by another process stays
+        os.replace(digest, _digest_file(library))
+
+
+def _digest(library: Path) -> str:
+    return hashlib.sha256(library.read_bytes()).hexdigest()
+
+
+def _digest_file(library: Path) -> Path:
+    return library.with_name(library.name + ".sha256")
+
+
+def _intact(library: Path) -> bool:
+    """Whether a cached library is the one that was compiled: its bytes match the digest
+    written beside it (a truncated or overwritten entry does not)."""
+    try:
+        return _digest_file(library).read_text() == _digest(library)
+    except OSError:
+        return False
+
+
+def _load(library: Path) -> dict[str, Any]:
+    return {name: ca.external(name, str(library)) for name in FUNCTIONS}
+
+
+def build_engine(model: ExcavatorModel) -> Engine:
+    """The engine of ``model``'s machine (its payload is a runtime input), compiled and cached
+    where a C compiler is found, else uncompiled with one line on stderr."""
+    functions = _functions(model)
+    compiler = _compiler()
+    if compiler is None:
+        print(
+            "excavator: no C compiler (or EXCAVATOR_NO_COMPILER set): the engine runs uncompiled",
+            file=sys.stderr,
+        )
+        return Engine(functions, False, None)
+    library = cache_folder() / f"engine-{_key(model)}.so"
+    if not _intact(library):  # missing, or corrupt: build it (again)
+        _compile(functions, library, compiler)
+    return Engine(_load(library), True, library)
+
+
+def rollout(
+    engine: Engine,
+    reference: Any,
+    x0: np.ndarray,
+    steps: int,
+    plant_payload: float,
+    controller_payload: float,
+    kp: float,
+    kd: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """``steps`` steps of ``reference.dt`` from state ``x0`` (q, qd): the states (steps + 1, 8)
+    and the cylinder forces (steps, 4) held over each step. ``reference`` is an
+    ``excavator.analysis.simulation.Reference`` with at least ``steps`` samples."""
+    states, forces = np.empty((steps + 1, 8)), np.empty((steps, 4))
+    states[0] = x = np.asarray(x0, dtype=float)
+    for start in range(0, steps, CHUNK):
+        count = min(CHUNK, steps - start)
+        refs = [
+            _padded(getattr(reference, name)[start : start + count]) for name in ("q", "qd", "qdd")
+        ]
+        after, held = engine.rollout(
+            x, *refs, plant_payload, controller_payload, kp, kd, reference.dt
+        )
+        after, held = np.array(after).T[:count], np.array(held).T[:count]
+        states[start + 1 : start + 1 + count], forces[start : start + count] = after, held
+        x = after[-1]
+    return states, forces
+
+
+def _padded(samples: np.ndarray) -> np.ndarray:
+    """(4, CHUNK) columns of ``samples`` (k, 4), the last repeated to fill the chunk."""
+    filled = np.vstack([samples, np.repeat(samples[-1:], CHUNK - len(samples), axis=0)])
+    return filled.T
