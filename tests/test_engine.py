@@ -140,3 +140,88 @@ def test_a_corrupt_cache_entry_is_built_again(cache):
     expected = pin.rnea(model.model, model.data, np.zeros(4), np.zeros(4), np.zeros(4))[1]
     assert again == library and first == second == pytest.approx(expected, rel=1e-9)
     assert library.stat().st_size > 1000
+
+
+@pytest.fixture(scope="module")
+def jacobians(loaded):
+    from excavator.engine.derivatives import derivatives
+
+    return derivatives(loaded)
+
+
+def _state(rng, params):
+    q = rng.uniform(params.lower_limits, params.upper_limits)
+    return q, rng.normal(size=4), rng.normal(size=4)
+
+
+def test_step_derivatives_are_central_differences(jacobians, loaded, rng):
+    """d x_next / d x and d x_next / d u of one RK4 step under held forces, against central
+    differences of the same step; the step itself against the package's RK4 with pin.aba."""
+    q, qd, _ = _state(rng, loaded.params)
+    x, u, dt = np.concatenate([q, qd]), np.array([2e3, 2e4, -4e3, 3e3]), 1e-3
+    mass = loaded.payload_mass  # 86.78 kg, the SAE J296 heap
+    after, d_x, d_u = (np.array(a) for a in jacobians.step(x, u, mass, dt))
+
+    def step(state, force):
+        return np.array(jacobians.step(state, force, mass, dt)[0]).ravel()
+
+    for k in range(8):
+        h = np.zeros(8)
+        h[k] = 1e-6
+        np.testing.assert_allclose(
+            (step(x + h, u) - step(x - h, u)) / 2e-6, d_x[:, k], rtol=1e-5, atol=1e-8
+        )
+    for k in range(4):
+        h = np.zeros(4)
+        h[k] = 1e-3
+        np.testing.assert_allclose(
+            (step(x, u + h) - step(x, u - h)) / 2e-3, d_u[:, k], rtol=1e-5, atol=1e-12
+        )
+    from excavator.analysis.simulation import rk4_step
+
+    def f(_t, s):
+        _, dl_dq = excavator.hydraulics.cylinder_lengths(loaded.params, s[None, :4])
+        return np.concatenate(
+            [s[4:], pin.aba(loaded.model, loaded.data, s[:4], s[4:], u * dl_dq[0])]
+        )
+
+    np.testing.assert_allclose(after.ravel(), rk4_step(f, 0.0, x, dt), rtol=0, atol=1e-12)
+
+
+def test_forward_derivatives_are_pinocchios(jacobians, rng):
+    model = excavator.load_model(payload=120.0)
+    for _ in range(10):
+        q, qd, tau = _state(rng, model.params)
+        tau = tau * 1e3
+        _, d_q, d_qd, d_tau = (np.array(a) for a in jacobians.forward(q, qd, tau, 120.0))
+        ddq_dq, ddq_dv, ddq_dtau = pin.computeABADerivatives(model.model, model.data, q, qd, tau)
+        ddq_dtau = np.triu(ddq_dtau) + np.triu(ddq_dtau, 1).T  # Pinocchio fills the upper half
+        for ours, theirs in ((d_q, ddq_dq), (d_qd, ddq_dv), (d_tau, ddq_dtau)):
+            assert np.abs(ours - theirs).max() < 1e-9 * max(np.abs(theirs).max(), 1.0)
+
+
+def test_force_derivatives_are_rnea_derivatives_over_the_levers(jacobians, rng):
+    """d F / d(q, qd, qdd) of F = tau / (dl/dq): Pinocchio's RNEA derivatives over the
+    package's analytic dl/dq, with d(dl/dq)/dq by central differences of it."""
+    model = excavator.load_model(payload=60.0)
+    for _ in range(10):
+        q, qd, qdd = _state(rng, model.params)
+        force, d_q, d_qd, d_qdd = (np.array(a) for a in jacobians.forces(q, qd, qdd, 60.0))
+        tau = pin.rnea(model.model, model.data, q, qd, qdd)
+        dtau_dq, dtau_dv, dtau_da = pin.computeRNEADerivatives(model.model, model.data, q, qd, qdd)
+        dtau_da = np.triu(dtau_da) + np.triu(dtau_da, 1).T
+        _, dl = excavator.hydraulics.cylinder_lengths(model.params, q[None])
+        dl = dl[0]
+        h = 1e-6
+
+        def lever(k: int, step: float) -> float:
+            angles = q.copy()
+            angles[k] += step
+            return excavator.hydraulics.cylinder_lengths(model.params, angles[None])[1][0, k]
+
+        second = np.array([(lever(k, h) - lever(k, -h)) / (2 * h) for k in range(4)])
+        np.testing.assert_allclose(force.ravel(), tau / dl, rtol=1e-9)
+        expected_q = dtau_dq / dl[:, None] - np.diag(tau * second / dl**2)
+        np.testing.assert_allclose(d_q, expected_q, rtol=1e-5, atol=1e-6 * np.abs(d_q).max())
+        np.testing.assert_allclose(d_qd, dtau_dv / dl[:, None], rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(d_qdd, dtau_da / dl[:, None], rtol=1e-9, atol=1e-9)

@@ -40,7 +40,15 @@ from excavator.dynamics.model import ExcavatorModel
 from excavator.engine import symbolic
 from excavator.hydraulics.forces import relief_force_limits
 
-__all__ = ["CHUNK", "NO_COMPILER", "Engine", "build_engine", "cache_folder", "rollout"]
+__all__ = [
+    "CHUNK",
+    "NO_COMPILER",
+    "Engine",
+    "build_engine",
+    "cache_folder",
+    "payload_point",
+    "rollout",
+]
 
 CHUNK = 250
 """Steps per rollout call: a longer run calls the rollout again from where it stopped."""
@@ -64,7 +72,7 @@ class Engine:
             raise AttributeError(name) from None
 
 
-def _payload(chain: Chain, points: list[PointMass]) -> PointMass:
+def payload_point(chain: Chain, points: list[PointMass]) -> PointMass:
     """Where the payload sits (eq. 32: the bucket's centre of mass), its mass left to runtime."""
     if points:
         return points[0]
@@ -74,7 +82,7 @@ def _payload(chain: Chain, points: list[PointMass]) -> PointMass:
 
 def _functions(model: ExcavatorModel) -> dict[str, Any]:
     chain, points = formulation_chain(model)
-    payload = _payload(chain, points)
+    payload = payload_point(chain, points)
     sym = ca.SX.sym
     q, qd, qdd, tau, mass = sym("q", 4), sym("qd", 4), sym("qdd", 4), sym("tau", 4), sym("m")
     length, dl_dq = symbolic.cylinder_lengths(model.params, q)
@@ -94,12 +102,14 @@ def _functions(model: ExcavatorModel) -> dict[str, Any]:
         ),
         "cylinders": ca.Function("cylinders", [q], [length, dl_dq]),
     }
-    functions["rollout"] = _rollout(model, chain, payload, functions)
+    functions["rollout"] = _rollout(
+        model, chain, payload, functions["inverse_dynamics"], functions["cylinders"]
+    )
     return functions
 
 
 def _rollout(
-    model: ExcavatorModel, chain: Chain, payload: PointMass, functions: dict[str, Any]
+    model: ExcavatorModel, chain: Chain, payload: PointMass, inverse: Any, cylinders: Any
 ) -> Any:
     """CHUNK steps of control and RK4 as one function (casadi's mapaccum)."""
     sym = ca.SX.sym
@@ -108,20 +118,11 @@ def _rollout(
     low, high = relief_force_limits(model.params)
     q, qd = x[:4], x[4:]
     command = ref_qdd + kd * (ref_qd - qd) + kp * (ref_q - q)
-    torque = functions["inverse_dynamics"](q, qd, command, controller)
-    _, dl_dq = functions["cylinders"](q)
-    force = ca.fmin(ca.fmax(torque / dl_dq, low), high)
-
-    def f(state: Any) -> Any:
-        _, lever = functions["cylinders"](state[:4])
-        accel = functions["forward_dynamics"](state[:4], state[4:], force * lever, plant)
-        return ca.vertcat(state[4:], accel)
-
-    k1 = f(x)
-    k2 = f(x + dt / 2 * k1)
-    k3 = f(x + dt / 2 * k2)
-    k4 = f(x + dt * k3)
-    after = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    _, dl_dq = cylinders(q)
+    force = ca.fmin(ca.fmax(inverse(q, qd, command, controller) / dl_dq, low), high)
+    after = symbolic.rk4(
+        lambda s: symbolic.plant(model.params, chain, payload, s, force, plant), x, dt
+    )
     step = ca.Function(
         "step", [x, ref_q, ref_qd, ref_qdd, plant, controller, kp, kd, dt], [after, force]
     )

@@ -21,7 +21,14 @@ import numpy as np
 from excavator.dynamics.formulations import Chain, PointMass
 from excavator.machine.parameters import Parameters
 
-__all__ = ["cylinder_lengths", "forward_dynamics", "inverse_dynamics", "mass_matrix"]
+__all__ = [
+    "cylinder_lengths",
+    "forward_dynamics",
+    "inverse_dynamics",
+    "mass_matrix",
+    "plant",
+    "rk4",
+]
 
 SX = Any  # casadi.SX: casadi ships no types
 
@@ -103,8 +110,17 @@ def _triangle(a: float, b: float, alpha: SX) -> SX:
 
 
 def cylinder_lengths(params: Parameters, q: SX) -> tuple[SX, SX]:
-    """Cylinder lengths (m) and dl/dq (m/rad), each (4,), of eqs. 20-29: the closed forms of
-    ``excavator.hydraulics`` written again in casadi; dl/dq is their exact derivative."""
+    """Cylinder lengths (m) and dl/dq (m/rad), each (4,), of eqs. 20-29 at ``q`` (symbols or
+    expressions): the closed forms of ``excavator.hydraulics`` written again in casadi; dl/dq
+    is their exact derivative."""
+    angles = ca.SX.sym("q", 4)
+    length = _lengths(params, angles)
+    function = ca.Function("cylinders", [angles], [length, ca.diag(ca.jacobian(length, angles))])
+    length, dl_dq = function(q)
+    return length, dl_dq
+
+
+def _lengths(params: Parameters, q: SX) -> SX:
     c = params.cylinders
     sw, bm, st, bk = c["swing"], c["boom"], c["stick"], c["bucket"]
     l1 = _triangle(sw["l_0C1"], sw["l_0H1"], q[0] + sw["delta_BA"])  # eqs. 20-21
@@ -122,5 +138,26 @@ def cylinder_lengths(params: Parameters, q: SX) -> tuple[SX, SX]:
         - ca.asin(bk["l_3B2"] * ca.sin(gamma) / m)
         - bk["delta_C3"]
     )  # eq. 28
-    length = ca.vertcat(l1, l2, l3, _triangle(bk["l_C4B1"], e, alpha))  # eq. 29
-    return length, ca.diag(ca.jacobian(length, q))
+    return ca.vertcat(l1, l2, l3, _triangle(bk["l_C4B1"], e, alpha))  # eq. 29
+
+
+def plant(
+    params: Parameters,
+    chain: Chain,
+    payload: PointMass | None,
+    state: SX,
+    force: SX,
+    payload_mass: SX,
+) -> SX:
+    """x' = (qd, qdd) of the arm driven by cylinder forces ``force`` (N): tau = F dl/dq."""
+    _, dl_dq = cylinder_lengths(params, state[:4])
+    qdd = forward_dynamics(chain, payload, state[:4], state[4:], force * dl_dq, payload_mass)
+    return ca.vertcat(state[4:], qdd)
+
+
+def rk4(f: Any, x: SX, dt: SX) -> SX:
+    """One classical Runge-Kutta step of x' = f(x), as ``excavator.analysis.simulation``'s."""
+    k1 = f(x)
+    k2 = f(x + dt / 2 * k1)
+    k3 = f(x + dt / 2 * k2)
+    return x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + f(x + dt * k3))
