@@ -214,14 +214,18 @@ def test_force_derivatives_are_rnea_derivatives_over_the_levers(jacobians, rng):
         dl = dl[0]
         h = 1e-6
 
-        def lever(k: int, step: float) -> float:
-            angles = q.copy()
-            angles[k] += step
-            return excavator.hydraulics.cylinder_lengths(model.params, angles[None])[1][0, k]
-
-        second = np.array([(lever(k, h) - lever(k, -h)) / (2 * h) for k in range(4)])
+        second = np.array(
+            [(_lever(model, q, k, h) - _lever(model, q, k, -h)) / (2 * h) for k in range(4)]
+        )
         np.testing.assert_allclose(force.ravel(), tau / dl, rtol=1e-9)
         expected_q = dtau_dq / dl[:, None] - np.diag(tau * second / dl**2)
         np.testing.assert_allclose(d_q, expected_q, rtol=1e-5, atol=1e-6 * np.abs(d_q).max())
         np.testing.assert_allclose(d_qd, dtau_dv / dl[:, None], rtol=1e-9, atol=1e-9)
         np.testing.assert_allclose(d_qdd, dtau_da / dl[:, None], rtol=1e-9, atol=1e-9)
+
+
+def _lever(model, q, k: int, step: float) -> float:
+    """dl_k/dq_k (m/rad) by the package's closed form, with joint k moved by ``step``."""
+    angles = q.copy()
+    angles[k] += step
+    return excavator.hydraulics.cylinder_lengths(model.params, angles[None])[1][0, k]
