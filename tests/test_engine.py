@@ -229,3 +229,36 @@ def _lever(model, q, k: int, step: float) -> float:
     angles = q.copy()
     angles[k] += step
     return excavator.hydraulics.cylinder_lengths(model.params, angles[None])[1][0, k]
+
+
+def test_a_batch_of_one_is_the_single_run(engine, loaded):
+    from excavator.engine import rollout_batch
+
+    reference, (states, forces) = _run(engine, loaded, steps=600)
+    x0 = states[0][None]
+    batch_states, batch_forces = rollout_batch(
+        engine, reference, x0, 600, [loaded.payload_mass], [loaded.payload_mass], 400.0, 40.0
+    )
+    np.testing.assert_allclose(batch_states[0], states, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(batch_forces[0], forces, rtol=1e-12, atol=1e-9)
+
+
+def test_batch_environments_are_independent(engine, loaded, rng):
+    """Different starts and payloads: permuting the inputs permutes the outputs, exactly."""
+    from excavator.engine import rollout_batch
+
+    reference = move_reference(loaded.params, 1e-3, 400)
+    n = 7
+    x0 = np.concatenate(
+        [reference.q[0] + np.radians(rng.normal(0, 2, (n, 4))), np.tile(reference.qd[0], (n, 1))],
+        axis=1,
+    )
+    payload = rng.uniform(0, 150, n)
+    states, forces = rollout_batch(engine, reference, x0, 400, payload, payload, 400.0, 40.0)
+    order = rng.permutation(n)
+    shuffled, shuffled_forces = rollout_batch(
+        engine, reference, x0[order], 400, payload[order], payload[order], 400.0, 40.0
+    )
+    np.testing.assert_array_equal(shuffled, states[order])
+    np.testing.assert_array_equal(shuffled_forces, forces[order])
+    assert np.abs(states[0] - states[1]).max() > 1e-3  # the environments differ

@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 import excavator
-from excavator.analysis.budget import set_budget
 from excavator.analysis.envelope import envelope, envelope_extremes
 from excavator.analysis.operation import move_operation_chunks, sample_times
 from excavator.analysis.simulation import (
@@ -20,6 +19,7 @@ from excavator.analysis.simulation import (
     simulate,
     simulate_pieces,
 )
+from excavator.budget import set_budget
 from excavator.io.tables import Report, Totals, write_report, write_simulation
 
 

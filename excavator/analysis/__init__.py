@@ -1,18 +1,10 @@
 """What the models are for: operations and trajectory files carried through dynamics and
 hydraulics, circuit duty and feasibility, digging forces, the lift chart, the static
-envelope, simulation and control, and the memory budget they respect.
+envelope, simulation and control.
 """
 
 from __future__ import annotations
 
-from excavator.analysis.budget import (
-    DEFAULT_BUDGET,
-    ENVIRONMENT,
-    memory_budget,
-    parse_size,
-    require,
-    set_budget,
-)
 from excavator.analysis.circuit import Duty, Feasibility, Violation, duty, feasibility
 from excavator.analysis.digging import TEAROUT_BUCKET_ANGLE, DiggingForces, digging_forces
 from excavator.analysis.envelope import (
@@ -66,8 +58,6 @@ __all__ = [
     "CHART_HEIGHTS",
     "CHART_REACHES",
     "CHUNK",
-    "DEFAULT_BUDGET",
-    "ENVIRONMENT",
     "INTEGRATORS",
     "MAX_FILE_BYTES",
     "MIN_SAMPLES",
@@ -99,15 +89,11 @@ __all__ = [
     "joined",
     "lift_chart",
     "load_trajectory",
-    "memory_budget",
     "move_operation",
     "move_operation_chunks",
     "move_reference",
-    "parse_size",
-    "require",
     "rk4_step",
     "sample_times",
-    "set_budget",
     "simulate",
     "simulate_pieces",
     "trajectory_operation",

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from excavator.analysis.budget import require
+from excavator.budget import require
 from excavator.frozen import Frozen
 from excavator.hydraulics.cylinders import cylinder_lengths
 from excavator.hydraulics.forces import relief_force_limits

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from excavator.analysis.budget import require
+from excavator.budget import require
 from excavator.dynamics.algorithms import inverse_dynamics
 from excavator.dynamics.model import ExcavatorModel
 from excavator.errors import ExcavatorError

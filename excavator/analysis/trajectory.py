@@ -28,8 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
-from excavator.analysis.budget import require
 from excavator.analysis.operation import STREAM_CHUNK, Operation, analyse
+from excavator.budget import require
 from excavator.dynamics.model import ExcavatorModel
 from excavator.errors import ExcavatorError, SampleError
 from excavator.frozen import Frozen

@@ -101,7 +101,7 @@ def _whole(minimum: int, maximum: int = MAX_COUNT) -> Callable[[str], int]:
 
 
 def _memory_budget(text: str) -> int:
-    from excavator.analysis.budget import parse_size
+    from excavator.budget import parse_size
     from excavator.errors import ExcavatorError
 
     try:
@@ -510,7 +510,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _run(argv: Sequence[str] | None) -> int:
     args = _parser().parse_args(argv)
-    from excavator.analysis.budget import set_budget
+    from excavator.budget import set_budget
     from excavator.cli.commands import COMMANDS
     from excavator.io.output import Outputs
 

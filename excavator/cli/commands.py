@@ -217,8 +217,8 @@ def simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
 
     import numpy as np
 
-    from excavator.analysis.budget import require
     from excavator.analysis.simulation import BYTES_PER_STEP, ComputedTorque, simulate_pieces
+    from excavator.budget import require
     from excavator.dynamics.model import load_model
     from excavator.io.tables import write_simulation
 
@@ -324,8 +324,8 @@ def payload(args: argparse.Namespace, outputs: Outputs) -> Failures:
 def play(args: argparse.Namespace, outputs: Outputs) -> Failures:
     import time
 
-    from excavator.analysis.budget import require
     from excavator.analysis.operation import move_operation
+    from excavator.budget import require
     from excavator.dynamics.model import load_model
     from excavator.viewer.live import serve
     from excavator.viewer.page import write_page
@@ -350,8 +350,8 @@ def play(args: argparse.Namespace, outputs: Outputs) -> Failures:
 
 
 def bench(args: argparse.Namespace, outputs: Outputs) -> Failures:
-    from excavator.analysis.budget import require
     from excavator.analysis.operation import BYTES_PER_SAMPLE
+    from excavator.budget import require
     from excavator.cli.bench import baselines_note, benchmark, format_rows
     from excavator.dynamics.model import load_model
 

@@ -4,6 +4,22 @@ derivatives, checked against Pinocchio (``excavator.dynamics``) and the closed f
 
 from __future__ import annotations
 
-from excavator.engine.engine import CHUNK, NO_COMPILER, Engine, build_engine, cache_folder, rollout
+from excavator.engine.engine import (
+    CHUNK,
+    NO_COMPILER,
+    Engine,
+    build_engine,
+    cache_folder,
+    rollout,
+    rollout_batch,
+)
 
-__all__ = ["CHUNK", "NO_COMPILER", "Engine", "build_engine", "cache_folder", "rollout"]
+__all__ = [
+    "CHUNK",
+    "NO_COMPILER",
+    "Engine",
+    "build_engine",
+    "cache_folder",
+    "rollout",
+    "rollout_batch",
+]

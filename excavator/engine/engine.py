@@ -34,6 +34,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from excavator.budget import require
 from excavator.dynamics.algorithms import formulation_chain
 from excavator.dynamics.formulations import Chain, PointMass
 from excavator.dynamics.model import ExcavatorModel
@@ -252,3 +253,43 @@ def _padded(samples: np.ndarray) -> np.ndarray:
     """(4, CHUNK) columns of ``samples`` (k, 4), the last repeated to fill the chunk."""
     filled = np.vstack([samples, np.repeat(samples[-1:], CHUNK - len(samples), axis=0)])
     return filled.T
+
+
+def rollout_batch(
+    engine: Engine,
+    reference: Any,
+    x0: np.ndarray,
+    steps: int,
+    plant_payload: np.ndarray,
+    controller_payload: np.ndarray,
+    kp: float,
+    kd: float,
+    threads: int | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """``rollout`` of N independent simulations at once, on ``threads`` threads (default:
+    one per core): starts ``x0`` (N, 8), payloads (N,) of plant and controller, the same
+    reference and gains. Returns states (N, steps + 1, 8) and forces (N, steps, 4)."""
+    x = np.asarray(x0, dtype=float)
+    n = len(x)
+    require(n * steps * 12 * 8, f"a batch of {n} simulations of {steps} steps")
+    mapped = engine.rollout.map(n, "thread", threads or os.cpu_count() or 1)
+    # the rollout maps its per-step inputs over CHUNK steps: one block of CHUNK per environment
+    plant = np.repeat(np.broadcast_to(np.asarray(plant_payload, float), (n,)), CHUNK)[None, :]
+    controller = np.repeat(np.broadcast_to(np.asarray(controller_payload, float), (n,)), CHUNK)[
+        None, :
+    ]
+    states, forces = np.empty((n, steps + 1, 8)), np.empty((n, steps, 4))
+    states[:, 0] = x
+    state = x.T
+    for start in range(0, steps, CHUNK):
+        count = min(CHUNK, steps - start)
+        refs = [
+            _padded(getattr(reference, name)[start : start + count]) for name in ("q", "qd", "qdd")
+        ]
+        after, held = mapped(state, *refs, plant, controller, kp, kd, reference.dt)
+        after = np.array(after).reshape(8, n, CHUNK)[:, :, :count]
+        held = np.array(held).reshape(4, n, CHUNK)[:, :, :count]
+        states[:, start + 1 : start + 1 + count] = after.transpose(1, 2, 0)
+        forces[:, start : start + count] = held.transpose(1, 2, 0)
+        state = after[:, :, -1]
+    return states, forces
