@@ -262,3 +262,25 @@ def test_batch_environments_are_independent(engine, loaded, rng):
     np.testing.assert_array_equal(shuffled, states[order])
     np.testing.assert_array_equal(shuffled_forces, forces[order])
     assert np.abs(states[0] - states[1]).max() > 1e-3  # the environments differ
+
+
+def test_simulate_batch_command(capsys, cache):
+    """``simulate --batch``: one run started on the path equals the package's own simulation;
+    a batch reports its distribution."""
+    import csv
+    import io
+    import json
+
+    from excavator.cli.arguments import main
+
+    common = ["simulate", "--duration", "1.2", "--perturb", "0.5"]
+    assert main([*common, "--batch", "1", "--perturb", "0", "--format", "json"]) == 0
+    one = json.loads(capsys.readouterr().out)
+    assert main(["simulate", "--duration", "1.2", "--perturb", "0", "--format", "csv"]) == 0
+    rows = np.array(list(csv.reader(io.StringIO(capsys.readouterr().out)))[1:], float)
+    expected = rows[rows[:, 0] >= 1.0, -1].max()
+    assert one["error_after_1s_m"]["max"] == pytest.approx(expected, rel=1e-6, abs=1e-12)
+    assert main([*common, "--batch", "6", "--perturb-seed", "7", "--format", "json"]) == 0
+    six = json.loads(capsys.readouterr().out)
+    error = six["error_after_1s_m"]
+    assert six["runs"] == 6 and error["median"] <= error["p95"] <= error["max"] < 1e-3

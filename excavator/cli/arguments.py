@@ -354,6 +354,20 @@ def _simulate(parser: argparse.ArgumentParser) -> None:
         default="rk4",
         help="RK4, or semi-implicit Euler for long runs (default: rk4)",
     )
+    parser.add_argument(
+        "--batch",
+        metavar="N",
+        type=_whole(1, 100_000),
+        help="run N simulations at once on the compiled engine (the [engine] extra), each "
+        "started --perturb deg off at random, and print the distribution of their errors",
+    )
+    parser.add_argument(
+        "--perturb-seed",
+        metavar="S",
+        type=_whole(0, 2**32 - 1),
+        default=0,
+        help="seed of the batch's random starts (default: 0)",
+    )
     _format(parser, "table", "csv", "json", "markdown")
     parser.add_argument(
         "--html",

@@ -225,6 +225,8 @@ def simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
     steps = round(args.duration / args.dt)
     if steps < 1:
         raise ExcavatorError(f"--dt {args.dt:g} s is longer than --duration {args.duration:g} s")
+    if args.batch is not None:
+        return _simulate_batch(args, outputs, steps)
     if args.html is not None:
         require(steps * BYTES_PER_STEP, f"a playback page of {steps} steps")
     plant = _model(args)
@@ -261,6 +263,82 @@ def simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
 
         write_page(plant, joined(kept).operation(), html, title="excavator: simulated move")
     return ()
+
+
+def _simulate_batch(args: argparse.Namespace, outputs: Outputs, steps: int) -> Failures:
+    """``simulate --batch N``: N runs on the compiled engine from random starts, summarised."""
+    import json
+
+    import numpy as np
+
+    from excavator.analysis.simulation import move_reference
+    from excavator.budget import require
+    from excavator.hydraulics.cylinders import CYLINDERS
+    from excavator.kinematics.frames import link_poses
+
+    require(args.batch * (steps + 1) * 160, f"a batch of {args.batch} runs of {steps} steps")
+    try:
+        from excavator.engine import build_engine, rollout_batch
+    except ImportError:
+        raise ExcavatorError("--batch needs the engine: pip install 'excavator[engine]'") from None
+    plant = _model(args)
+    controller = float(_model_payload(args, plant))
+    reference = move_reference(plant.params, args.dt, steps)
+    rng = np.random.default_rng(args.perturb_seed)
+    offsets = np.radians(rng.normal(0.0, abs(args.perturb), (args.batch, 4)))
+    x0 = np.concatenate(
+        [reference.q[0] + offsets, np.tile(reference.qd[0], (args.batch, 1))], axis=1
+    )
+    states, forces = rollout_batch(
+        build_engine(plant),
+        reference,
+        x0,
+        steps,
+        np.full(args.batch, plant.payload_mass),
+        np.full(args.batch, controller),
+        *args.gains,
+    )
+    point3 = link_poses(plant.params, states[:, :, :4].reshape(-1, 4))["bucket"][1]
+    target = link_poses(plant.params, reference.q)["bucket"][1]
+    error = np.linalg.norm(point3.reshape(args.batch, steps + 1, 3) - target, axis=2)
+    late = (np.arange(steps + 1) * args.dt) >= min(1.0, steps * args.dt)
+    worst = error[:, late].max(axis=1)
+    peaks = np.abs(forces).max(axis=(0, 1))
+    summary = {
+        "runs": args.batch,
+        "seed": args.perturb_seed,
+        "perturb_deg": args.perturb,
+        "error_after_1s_m": {
+            "median": float(np.median(worst)),
+            "p95": float(np.percentile(worst, 95)),
+            "max": float(worst.max()),
+        },
+        "peak_force_N": dict(zip(CYLINDERS, map(float, peaks), strict=True)),
+    }
+    if args.format == "json":
+        return _text(outputs, args, json.dumps(summary, indent=1) + "\n")
+    lines = [
+        f"{args.batch} simulated move operations on the compiled engine, each started "
+        f"N(0, {abs(args.perturb):g} deg) off per joint (seed {args.perturb_seed}), dt "
+        f"{args.dt:g} s, {steps} steps, plant payload {plant.payload_mass:.2f} kg, "
+        f"controller payload {controller:.2f} kg",
+        "",
+        "point-3 error, worst after 1 s: median {:.4f} mm, 95 % {:.4f} mm, max {:.4f} mm".format(
+            *(1e3 * summary["error_after_1s_m"][k] for k in ("median", "p95", "max"))
+        ),
+        "peak |F| over all runs [kN]: "
+        + ", ".join(f"{c} {f / 1e3:.3f}" for c, f in zip(CYLINDERS, peaks, strict=True)),
+    ]
+    return _text(outputs, args, "\n".join(lines) + "\n")
+
+
+def _model_payload(args: argparse.Namespace, plant: ExcavatorModel) -> float:
+    """The payload (kg) the controller's model assumes: --controller-payload, else the plant's."""
+    if args.controller_payload is None:
+        return plant.payload_mass
+    from excavator.machine.payload import resolve_payload
+
+    return resolve_payload(plant.params, args.controller_payload, args.soil_density)
 
 
 def _reference(params: Parameters, dt: float, steps: int, start: int, stop: int) -> Reference:
