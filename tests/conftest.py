@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import os
 import sys
+import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -15,6 +17,8 @@ import yaml
 import excavator
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "examples"))  # chromium.py
+# compiled engines go to a cache of the test run's own, not the user's (processes inherit it)
+os.environ.setdefault("XDG_CACHE_HOME", tempfile.mkdtemp(prefix="excavator-test-cache-"))
 
 
 @pytest.fixture(scope="session")

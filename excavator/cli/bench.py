@@ -11,10 +11,12 @@ from __future__ import annotations
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import partial
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -170,6 +172,85 @@ def _startup_row(repeats: int) -> Row:
     )
 
 
+ENGINE_STEPS = 1000
+"""Steps of the move operation (dt = 1 ms, RK4) per engine measurement."""
+
+
+def _engine_rows(model: ExcavatorModel, repeats: int) -> list[Row]:
+    """The step engine against the bare Pinocchio calls one step of the package's own
+    simulation makes (4 ``pin.aba`` + 1 ``pin.rnea`` from Python), on the same states."""
+    try:
+        from excavator.engine import CHUNK, build_engine, rollout, rollout_batch
+    except ImportError:  # the [engine] extra is not installed
+        return []
+    from excavator.analysis.simulation import move_reference
+
+    reference = move_reference(model.params, 1e-3, ENGINE_STEPS)
+    x0 = np.concatenate([reference.q[0], reference.qd[0]])
+    tau = np.zeros(4)
+
+    def bare() -> None:
+        for q, qd in zip(reference.q[:-1], reference.qd[:-1], strict=True):
+            for _ in range(4):
+                pin.aba(model.model, model.data, q, qd, tau)
+            pin.rnea(model.model, model.data, q, qd, tau)
+
+    with tempfile.TemporaryDirectory() as folder:
+        cache = Path(folder)
+        build = _seconds(lambda: build_engine(model, cache=cache))
+        load = _seconds(lambda: build_engine(model, cache=cache))
+        engine = build_engine(model, cache=cache)
+        plain = build_engine(model, compiled=False)
+        payload = model.payload_mass
+        single = partial(
+            rollout, engine, reference, x0, ENGINE_STEPS, payload, payload, 400.0, 40.0
+        )
+        slow = partial(rollout, plain, reference, x0, CHUNK, payload, payload, 400.0, 40.0)
+        envs = 100
+        starts = np.tile(x0, (envs, 1))
+        batch = partial(
+            rollout_batch,
+            engine,
+            reference,
+            starts,
+            CHUNK,
+            np.full(envs, payload),
+            np.full(envs, payload),
+            400.0,
+            40.0,
+        )
+        return [
+            _paired(
+                "engine",
+                "compiled step (RK4, controller), dt 1 ms",
+                ENGINE_STEPS,
+                single,
+                bare,
+                repeats,
+            ),
+            _paired(
+                "engine", "uncompiled step", CHUNK, slow, bare, repeats, scale=CHUNK / ENGINE_STEPS
+            ),
+            _paired(
+                "engine",
+                f"batch of {envs}, per environment-step",
+                envs * CHUNK,
+                batch,
+                bare,
+                repeats,
+                scale=envs * CHUNK / ENGINE_STEPS,
+            ),
+            Row(
+                "engine",
+                "first call: generate and compile (baseline: load the cache)",
+                1,
+                build,
+                load,
+                build / load,
+            ),
+        ]
+
+
 def benchmark(
     model: ExcavatorModel, samples: int = 2000, pipeline_samples: int = 200_000, repeats: int = 7
 ) -> list[Row]:
@@ -180,6 +261,7 @@ def benchmark(
         *_formulation_rows(model, op, repeats),
         _pipeline_row(model, pipeline_samples, repeats),
         _startup_row(repeats),
+        *_engine_rows(model, repeats),
     ]
 
 
@@ -217,7 +299,8 @@ def baselines_note(rows: list[Row]) -> str:
     """What each section's baseline is."""
     return (
         "Baselines, timed in turn with each row: per sample and pipeline, a plain Python "
-        "loop of pin.rnea over the same states; start-up, python -c 'import pinocchio'.\n"
+        "loop of pin.rnea over the same states; start-up, python -c 'import pinocchio'; "
+        "engine, 4 pin.aba + 1 pin.rnea per step from Python, on the same states.\n"
         "Medians of the repeats; x baseline is the median of the paired ratios. "
         f"numpy {np.__version__}, pinocchio {pin.__version__}.\n"
     )

@@ -203,10 +203,13 @@ def _load(library: Path) -> dict[str, Any]:
     return {name: ca.external(name, str(library)) for name in FUNCTIONS}
 
 
-def build_engine(model: ExcavatorModel) -> Engine:
+def build_engine(model: ExcavatorModel, compiled: bool = True, cache: Path | None = None) -> Engine:
     """The engine of ``model``'s machine (its payload is a runtime input), compiled and cached
-    where a C compiler is found, else uncompiled with one line on stderr."""
+    in ``cache`` (default: ``cache_folder()``) where a C compiler is found, else uncompiled
+    with one line on stderr; ``compiled=False`` asks for the uncompiled functions, silently."""
     functions = _functions(model)
+    if not compiled:
+        return Engine(functions, False, None)
     compiler = _compiler()
     if compiler is None:
         print(
@@ -214,7 +217,7 @@ def build_engine(model: ExcavatorModel) -> Engine:
             file=sys.stderr,
         )
         return Engine(functions, False, None)
-    library = cache_folder() / f"engine-{_key(model)}.so"
+    library = (cache or cache_folder()) / f"engine-{_key(model)}.so"
     if not _intact(library):  # missing, or corrupt: build it (again)
         _compile(functions, library, compiler)
     return Engine(_load(library), True, library)
