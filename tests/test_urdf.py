@@ -103,3 +103,29 @@ def test_payload_is_a_xacro_argument(params):
     assert sum(i.mass for i in model.inertias) == pytest.approx(sum(MASSES.values()))
     heavy = pin.buildModelFromXML(excavator.machine.urdf_text(params, 250.0))
     assert sum(i.mass for i in heavy.inertias) == pytest.approx(sum(MASSES.values()) + 250.0)
+
+
+def test_the_urdf_is_cached_by_its_inputs(params, tmp_path, monkeypatch, edited_params):
+    """A second URDF of the same numbers does not run xacro; other numbers make another
+    entry; a truncated entry is made again."""
+    from excavator.machine import description
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    first = description.urdf_text(params, 86.78)
+    entries = list((tmp_path / "excavator").glob("urdf-*.xml"))
+    assert len(entries) == 1 and entries[0].read_text(encoding="utf-8") == first
+
+    def no_xacro(*args, **kwargs):
+        raise AssertionError("xacro ran for a cached URDF")
+
+    monkeypatch.setattr(description, "_run_xacro", no_xacro)
+    assert description.urdf_text(params, 86.78) == first
+    monkeypatch.undo()
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    heavier = excavator.load_parameters(
+        edited_params(lambda raw: raw["links"]["boom"]["mass"].update(value=180.0))
+    )
+    assert description.urdf_text(heavier, 86.78) != first
+    assert len(list((tmp_path / "excavator").glob("urdf-*.xml"))) == 2
+    entries[0].write_text(first[:100], encoding="utf-8")  # a write cut short
+    assert description.urdf_text(params, 86.78) == first

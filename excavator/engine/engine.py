@@ -35,6 +35,7 @@ import casadi as ca
 import numpy as np
 
 from excavator.budget import require
+from excavator.cache import cache_folder
 from excavator.dynamics.algorithms import formulation_chain
 from excavator.dynamics.formulations import Chain, PointMass
 from excavator.dynamics.model import ExcavatorModel
@@ -128,12 +129,6 @@ def _rollout(
         "step", [x, ref_q, ref_qd, ref_qdd, plant, controller, kp, kd, dt], [after, force]
     )
     return step.mapaccum("rollout", CHUNK, [0], [0])
-
-
-def cache_folder() -> Path:
-    """Where compiled engines are kept: ``$XDG_CACHE_HOME/excavator``, else ``~/.cache``."""
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "excavator"
 
 
 def _key(model: ExcavatorModel) -> str:
