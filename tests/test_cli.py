@@ -271,3 +271,14 @@ def test_a_bug_of_ours_exits_70_with_a_traceback_and_bad_input_still_exits_2(
     assert main(["forces", "--samples", "1"]) == 2
     out, err = capsys.readouterr()
     assert out == "" and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_stdout_without_a_binary_buffer_gets_the_text(loaded):
+    """In a notebook or under ``redirect_stdout``, stdout is a text stream with no buffer."""
+    import contextlib
+
+    text = io.StringIO()
+    with contextlib.redirect_stdout(text):
+        assert main(["forces", "--samples", "3", "--format", "csv"]) == 0
+    rows = list(csv.reader(io.StringIO(text.getvalue())))
+    assert rows[0][:2] == ["t", "q1"] and len(rows) == 4

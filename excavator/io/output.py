@@ -132,9 +132,7 @@ class _Direct(_Entry):
         self.raw.seek(0)
         try:
             if self.target is None:
-                sys.stdout.flush()
-                shutil.copyfileobj(self.raw, sys.stdout.buffer)
-                sys.stdout.buffer.flush()
+                _to_stdout(self.raw)
             else:
                 with self.target.open("wb") as device:
                     shutil.copyfileobj(self.raw, device)
@@ -144,6 +142,21 @@ class _Direct(_Entry):
             raise _named(self.shown, error) from None
         finally:
             self.raw.close()
+
+
+def _to_stdout(spool: IO[bytes]) -> None:
+    """Copy the spooled bytes to stdout: its binary buffer where it has one, else as text
+    (a notebook's or a test's replacement stdout), chunk by chunk either way."""
+    sys.stdout.flush()
+    buffer = getattr(sys.stdout, "buffer", None)
+    if buffer is not None:
+        shutil.copyfileobj(spool, buffer)
+        buffer.flush()
+        return
+    reader = io.TextIOWrapper(spool, encoding="utf-8", newline="")
+    shutil.copyfileobj(reader, sys.stdout)
+    reader.detach()
+    sys.stdout.flush()
 
 
 class Outputs:
