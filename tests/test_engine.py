@@ -284,3 +284,22 @@ def test_simulate_batch_command(capsys, cache):
     six = json.loads(capsys.readouterr().out)
     error = six["error_after_1s_m"]
     assert six["runs"] == 6 and error["median"] <= error["p95"] <= error["max"] < 1e-3
+
+
+def test_semi_implicit_euler_through_the_engine_is_the_packages(engine, loaded):
+    reference = move_reference(loaded.params, 1e-3, 1500)
+    start = reference.q[0] + np.radians(2)
+    x0 = np.concatenate([start, reference.qd[0]])
+    states, _ = rollout(
+        engine,
+        reference,
+        x0,
+        1500,
+        loaded.payload_mass,
+        loaded.payload_mass,
+        400.0,
+        40.0,
+        integrator="euler",
+    )
+    sim = simulate(loaded, ComputedTorque(loaded), reference, start, reference.qd[0], 1500, "euler")
+    assert np.abs(states[:, :4] - sim.q).max() < 1e-9

@@ -297,6 +297,7 @@ def _simulate_batch(args: argparse.Namespace, outputs: Outputs, steps: int) -> F
         np.full(args.batch, plant.payload_mass),
         np.full(args.batch, controller),
         *args.gains,
+        integrator=args.integrator,
     )
     point3 = link_poses(plant.params, states[:, :, :4].reshape(-1, 4))["bucket"][1]
     target = link_poses(plant.params, reference.q)["bucket"][1]
@@ -320,8 +321,8 @@ def _simulate_batch(args: argparse.Namespace, outputs: Outputs, steps: int) -> F
     lines = [
         f"{args.batch} simulated move operations on the compiled engine, each started "
         f"N(0, {abs(args.perturb):g} deg) off per joint (seed {args.perturb_seed}), dt "
-        f"{args.dt:g} s, {steps} steps, plant payload {plant.payload_mass:.2f} kg, "
-        f"controller payload {controller:.2f} kg",
+        f"{args.dt:g} s, {args.integrator}, {steps} steps, plant payload "
+        f"{plant.payload_mass:.2f} kg, controller payload {controller:.2f} kg",
         "",
         "point-3 error, worst after 1 s: median {:.4f} mm, 95 % {:.4f} mm, max {:.4f} mm".format(
             *(1e3 * summary["error_after_1s_m"][k] for k in ("median", "p95", "max"))

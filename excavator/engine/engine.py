@@ -10,7 +10,8 @@ compiler.
 - ``rollout(x, q_ref, qd_ref, qdd_ref, plant_payload, controller_payload, kp, kd, dt)``:
   ``CHUNK`` steps of the computed-torque controller of ``excavator.analysis.simulation``
   (saturated at relief, held over each step) and RK4, in one call: the states after each
-  step (8, CHUNK) and the forces held over it (4, CHUNK).
+  step (8, CHUNK) and the forces held over it (4, CHUNK); ``rollout_euler`` the same with
+  semi-implicit Euler.
 
 The compiled library is cached in ``$XDG_CACHE_HOME/excavator`` (``~/.cache/excavator``),
 keyed by a hash of everything it is built from: the links' placements, masses and inertias,
@@ -56,7 +57,14 @@ CHUNK = 250
 """Steps per rollout call: a longer run calls the rollout again from where it stopped."""
 NO_COMPILER = "EXCAVATOR_NO_COMPILER"
 """Set to 1 to run the engine uncompiled even where a compiler is found."""
-FUNCTIONS = ("inverse_dynamics", "mass_matrix", "forward_dynamics", "cylinders", "rollout")
+FUNCTIONS = (
+    "inverse_dynamics",
+    "mass_matrix",
+    "forward_dynamics",
+    "cylinders",
+    "rollout",
+    "rollout_euler",
+)
 
 
 @dataclass(frozen=True)
@@ -104,16 +112,22 @@ def _functions(model: ExcavatorModel) -> dict[str, Any]:
         ),
         "cylinders": ca.Function("cylinders", [q], [length, dl_dq]),
     }
-    functions["rollout"] = _rollout(
-        model, chain, payload, functions["inverse_dynamics"], functions["cylinders"]
-    )
+    for name, integrator in (("rollout", "rk4"), ("rollout_euler", "euler")):
+        functions[name] = _rollout(
+            model, chain, payload, functions["inverse_dynamics"], functions["cylinders"], integrator
+        )
     return functions
 
 
 def _rollout(
-    model: ExcavatorModel, chain: Chain, payload: PointMass, inverse: Any, cylinders: Any
+    model: ExcavatorModel,
+    chain: Chain,
+    payload: PointMass,
+    inverse: Any,
+    cylinders: Any,
+    integrator: str,
 ) -> Any:
-    """CHUNK steps of control and RK4 as one function (casadi's mapaccum)."""
+    """CHUNK steps of control and ``integrator`` as one function (casadi's mapaccum)."""
     sym = ca.SX.sym
     x, ref_q, ref_qd, ref_qdd = sym("x", 8), sym("q_ref", 4), sym("qd_ref", 4), sym("qdd_ref", 4)
     plant, controller, kp, kd, dt = sym("plant"), sym("ctrl"), sym("kp"), sym("kd"), sym("dt")
@@ -122,13 +136,14 @@ def _rollout(
     command = ref_qdd + kd * (ref_qd - qd) + kp * (ref_q - q)
     _, dl_dq = cylinders(q)
     force = ca.fmin(ca.fmax(inverse(q, qd, command, controller) / dl_dq, low), high)
-    after = symbolic.rk4(
+    after = symbolic.INTEGRATORS[integrator](
         lambda s: symbolic.plant(model.params, chain, payload, s, force, plant), x, dt
     )
     step = ca.Function(
         "step", [x, ref_q, ref_qd, ref_qdd, plant, controller, kp, kd, dt], [after, force]
     )
-    return step.mapaccum("rollout", CHUNK, [0], [0])
+    name = "rollout" if integrator == "rk4" else f"rollout_{integrator}"
+    return step.mapaccum(name, CHUNK, [0], [0])
 
 
 def _key(model: ExcavatorModel) -> str:
@@ -227,24 +242,25 @@ def rollout(
     controller_payload: float,
     kp: float,
     kd: float,
+    integrator: str = "rk4",
 ) -> tuple[np.ndarray, np.ndarray]:
-    """``steps`` steps of ``reference.dt`` from state ``x0`` (q, qd): the states (steps + 1, 8)
-    and the cylinder forces (steps, 4) held over each step. ``reference`` is an
-    ``excavator.analysis.simulation.Reference`` with at least ``steps`` samples."""
-    states, forces = np.empty((steps + 1, 8)), np.empty((steps, 4))
-    states[0] = x = np.asarray(x0, dtype=float)
-    for start in range(0, steps, CHUNK):
-        count = min(CHUNK, steps - start)
-        refs = [
-            _padded(getattr(reference, name)[start : start + count]) for name in ("q", "qd", "qdd")
-        ]
-        after, held = engine.rollout(
-            x, *refs, plant_payload, controller_payload, kp, kd, reference.dt
-        )
-        after, held = np.array(after).T[:count], np.array(held).T[:count]
-        states[start + 1 : start + 1 + count], forces[start : start + count] = after, held
-        x = after[-1]
-    return states, forces
+    """``steps`` steps of ``reference.dt`` from state ``x0`` (q, qd) with ``integrator``
+    ("rk4" or "euler"): the states (steps + 1, 8) and the cylinder forces (steps, 4) held
+    over each step. ``reference`` is an ``excavator.analysis.simulation.Reference`` with at
+    least ``steps`` samples. A batch of one (``rollout_batch``)."""
+    states, forces = rollout_batch(
+        engine,
+        reference,
+        np.asarray(x0, float)[None],
+        steps,
+        np.array([plant_payload]),
+        np.array([controller_payload]),
+        kp,
+        kd,
+        threads=1,
+        integrator=integrator,
+    )
+    return states[0], forces[0]
 
 
 def _padded(samples: np.ndarray) -> np.ndarray:
@@ -263,14 +279,17 @@ def rollout_batch(
     kp: float,
     kd: float,
     threads: int | None = None,
+    integrator: str = "rk4",
 ) -> tuple[np.ndarray, np.ndarray]:
     """``rollout`` of N independent simulations at once, on ``threads`` threads (default:
     one per core): starts ``x0`` (N, 8), payloads (N,) of plant and controller, the same
-    reference and gains. Returns states (N, steps + 1, 8) and forces (N, steps, 4)."""
+    reference, gains and ``integrator``. Returns states (N, steps + 1, 8) and forces
+    (N, steps, 4)."""
     x = np.asarray(x0, dtype=float)
     n = len(x)
     require(n * steps * 12 * 8, f"a batch of {n} simulations of {steps} steps")
-    mapped = engine.rollout.map(n, "thread", threads or os.cpu_count() or 1)
+    function = engine.functions["rollout" if integrator == "rk4" else f"rollout_{integrator}"]
+    mapped = function.map(n, "thread", threads or os.cpu_count() or 1)
     # the rollout maps its per-step inputs over CHUNK steps: one block of CHUNK per environment
     plant = np.repeat(np.broadcast_to(np.asarray(plant_payload, float), (n,)), CHUNK)[None, :]
     controller = np.repeat(np.broadcast_to(np.asarray(controller_payload, float), (n,)), CHUNK)[

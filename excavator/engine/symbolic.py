@@ -161,3 +161,15 @@ def rk4(f: Any, x: SX, dt: SX) -> SX:
     k2 = f(x + dt / 2 * k1)
     k3 = f(x + dt / 2 * k2)
     return x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + f(x + dt * k3))
+
+
+def euler(f: Any, x: SX, dt: SX) -> SX:
+    """One semi-implicit (symplectic) Euler step of x = (q, qd), as
+    ``excavator.analysis.simulation``'s: qd first, then q with the new qd."""
+    n = x.shape[0] // 2
+    qd = x[n:] + dt * f(x)[n:]
+    return ca.vertcat(x[:n] + dt * qd, qd)
+
+
+INTEGRATORS = {"rk4": rk4, "euler": euler}
+"""The engine's fixed-step integrators, by the command line's names."""
