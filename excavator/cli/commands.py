@@ -296,7 +296,8 @@ def _simulate_batch(args: argparse.Namespace, outputs: Outputs, steps: int) -> F
         steps,
         np.full(args.batch, plant.payload_mass),
         np.full(args.batch, controller),
-        *args.gains,
+        args.gains[0],
+        args.gains[1],
         integrator=args.integrator,
     )
     point3 = link_poses(plant.params, states[:, :, :4].reshape(-1, 4))["bucket"][1]
