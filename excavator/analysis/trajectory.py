@@ -94,9 +94,8 @@ def load_trajectory(path: str | Path, params: Parameters | None = None) -> Traje
     With ``params``, joint angles are checked against its joint limits."""
     path = Path(path)
     text = read_text(path, MAX_FILE_BYTES, "trajectory file", ExcavatorError)
-    require(
-        text.count("\n") * BYTES_PER_ROW, f"{path}: a trajectory of {text.count(chr(10)):,} rows"
-    )
+    rows = text.count("\n")
+    require(rows * BYTES_PER_ROW, f"{path}: a trajectory of {rows:,} rows")
     reader = csv.reader(io.StringIO(text, newline=""))
     header = [name.strip() for name in next(reader, [])]
     if not header:

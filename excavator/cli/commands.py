@@ -230,10 +230,7 @@ def simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
     if args.html is not None:
         require(steps * BYTES_PER_STEP, f"a playback page of {steps} steps")
     plant = _model(args)
-    controller_payload = args.controller_payload or _load(args)
-    controller = ComputedTorque(
-        load_model(plant.params, controller_payload, args.soil_density), *args.gains
-    )
+    controller = ComputedTorque(load_model(plant.params, _model_payload(args, plant)), *args.gains)
     out = outputs.open(args.output)
     html = None if args.html is None else outputs.open(args.html)
     reference = partial(_reference, plant.params, args.dt, steps)

@@ -49,13 +49,6 @@ ANGLES = {  # symbol: vertex, the reference direction's point (or a direction), 
     "δ_C3": ("B1", "produced 3", "C4"),
 }
 """Every angle of eqs. 20-29 and 34-39 in the side view: symbol -> vertex, reference, arm."""
-_SYMBOL_KEYS = {
-    "l_01": ("chain", "l_01"),
-    "l_12": ("chain", "l_12"),
-    "l_23": ("chain", "l_23"),
-    "l_34": ("chain", "l_34"),
-    "δ_L3": ("chain", "delta_L3"),
-}
 _BODIES = {
     "bracket": ("0", "1", "C2"),
     "boom": ("1", "H2", "2", "C3"),
@@ -67,13 +60,10 @@ _YELLOW, _STEEL, _DIM = "#f5b00d", "#404045", "#1e5aa8"
 
 def _value(params: Parameters, symbol: str) -> float:
     """The parameter behind a symbol of LENGTHS or ANGLES (m or rad)."""
-    if symbol in _SYMBOL_KEYS:
-        _, key = _SYMBOL_KEYS[symbol]
-        return params.chain[key]
     key = symbol.replace("δ_", "delta_")
-    for cylinder in params.cylinders.values():
-        if key in cylinder:
-            return cylinder[key]
+    for section in (params.chain, *params.cylinders.values()):
+        if key in section:
+            return section[key]
     raise KeyError(symbol)
 
 
