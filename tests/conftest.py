@@ -90,10 +90,12 @@ def by_hand() -> HandCircuit:
 @pytest.fixture(scope="session")
 def quiet_params(tmp_path_factory) -> Path:
     """The paper's parameter file with the seals' friction and leakage off (1e-9 of their
-    units): the arm and its oil alone, for the hydraulic and identification checks."""
+    units): the arm and its oil alone, for the hydraulic and identification checks. The
+    bristles' stiffness goes too: their presliding floor alone (sigma_0 PRESLIDING, 0.3 N
+    at the file's 300 N/mm) is a friction a noise-free fit finds."""
     raw = yaml.safe_load(excavator.default_parameter_file().read_text(encoding="utf-8"))
     seals = raw["hydraulics"]["seals"]
-    for key in ("coulomb", "coulomb_per_pressure", "viscous", "leakage"):
+    for key in ("coulomb", "coulomb_per_pressure", "viscous", "leakage", "bristle_stiffness"):
         seals[key]["value"] = 1e-9
     seals["breakaway"]["value"] = 1.0
     path = tmp_path_factory.mktemp("quiet") / "quiet.yaml"

@@ -352,3 +352,103 @@ def test_weighing_fill_and_dump_cycles_finds_their_carry(quiet_model):
     carry = ident.carry_window(test, start, stop, yp, residual[4 * start : 4 * stop].reshape(-1, 4))
     held = test.t[start:stop][carry] - test.t[start]
     assert CARRY[0] - 0.1 <= held.min() and held.max() <= CARRY[1] + 0.1
+
+
+def test_the_rates_of_a_sine_are_its_smoothed_derivatives(params):
+    """The log's rates by hand: a Gaussian of sigma attenuates a sine of angular frequency w
+    by exp(-(w sigma)^2 / 2) (its Fourier transform), and the filters' derivatives are
+    those of the smoothed sine, so q, qd and qdd are A g sin, A g w cos and -A g w^2 sin
+    (away from the segment's ends): the accelerations are the smoothed angles' own."""
+    from excavator.analysis.logs import RATE_SIGMA
+
+    t = np.arange(400) * 0.01
+    w, amplitude, middle = 2 * np.pi * 1.5, 0.2, (params.lower_limits + params.upper_limits) / 2
+    columns = {"t": t, **{f"p{s}{k}": 0 * t for s in "AB" for k in range(1, 5)}}
+    columns.update({f"q{k + 1}": middle[k] + amplitude * np.sin(w * t) for k in range(4)})
+    log = log_of(columns, params)
+    gain = amplitude * np.exp(-((w * RATE_SIGMA) ** 2) / 2)
+    inner = log.trusted
+    assert inner.sum() > 300 and not inner[:5].any()
+    phase = w * t[inner]
+    np.testing.assert_allclose(log.q[inner, 1] - middle[1], gain * np.sin(phase), atol=1e-6)
+    np.testing.assert_allclose(log.qd[inner, 1], gain * w * np.cos(phase), atol=1e-5)
+    np.testing.assert_allclose(log.qdd[inner, 1], -gain * w**2 * np.sin(phase), atol=1e-4)
+
+
+def test_the_exact_rates_are_the_arms_accelerations_seal_friction_included():
+    """``exact_rates``'s accelerations (ABA under the net rod forces) against the
+    simulation's own velocities differentiated at its 1 ms step: RMS within 1 % of each
+    joint's RMS (0.08-0.64 % measured), where ABA under the pressures alone, the seals'
+    friction left out (as the held-out log's truth once was), misses by over 10 % (16-120 %
+    measured)."""
+    from excavator.analysis.actuation import hydraulic_simulation
+    from excavator.analysis.synthetic import _accelerations, _net_forces
+    from excavator.hydraulics.forces import areas
+
+    model = excavator.load_model(payload=50.0)
+    sim = hydraulic_simulation(model, 1e-3, 1.0)
+    q, qd, none = sim.sides("q"), sim.sides("qd"), np.zeros((len(sim.table), 3))
+    differenced = np.gradient(qd, 1e-3, axis=0)[5:-5]
+
+    def relative(a: np.ndarray) -> np.ndarray:
+        return np.sqrt(np.mean((a - differenced) ** 2, axis=0) / np.mean(differenced**2, axis=0))
+
+    exact = _accelerations(model, q, qd, _net_forces(model, sim), none)[5:-5]
+    cap, annulus = areas(model.params)
+    pressures = sim.sides("pA") * cap - sim.sides("pB") * annulus
+    frictionless = _accelerations(model, q, qd, pressures, none)[5:-5]
+    assert (relative(exact) < 0.01).all()
+    assert (relative(frictionless) > 0.1).all()
+
+
+def test_the_standard_errors_are_the_spread_over_noise_draws():
+    """One noise-free log of the designed excitation, quantised, then eight draws of the
+    default pressure noise: each well-determined base parameter (standard error under 5 %)
+    spreads over the draws by 0.5 to 2 times its reported standard error. Without the
+    decimation of the filtered rows the errors came out 2-3 times too small."""
+    from excavator.analysis.evaluation import _log_of, perturbed
+    from excavator.analysis.excitation import PERIOD, design_excitation, excitation_reference
+    from excavator.analysis.synthetic import ENCODER_COUNTS, FULL_SCALE, NOISE
+
+    model = excavator.load_model(payload="none")
+    real = excavator.load_model(perturbed(model.params, 0), "none")
+    design = design_excitation(model, 0, iterations=15)
+    reference = excitation_reference(design.coefficients, 1e-3)
+    clean = synthetic_log(real, [0.0, 86.78], noise=0.0, duration=PERIOD, reference=reference)
+    rng = np.random.default_rng(5)
+    fits = []
+    for _ in range(8):
+        noisy = {
+            **clean,
+            **{
+                s: clean[s] + rng.normal(0, NOISE * FULL_SCALE, clean[s].shape)
+                for s in ("pA", "pB")
+            },
+        }
+        fits.append(ident.identify(model, [_log_of(model, noisy)]))
+    first = fits[0]
+    same = [f for f in fits if list(f.columns) == list(first.columns)]
+    assert len(same) >= 6
+    values = np.array([f.values for f in same])
+    errors = np.mean([f.standard_errors for f in same], axis=0)
+    sure = (errors < 0.05 * np.abs(values.mean(axis=0))) & (
+        np.abs(first.combinations[:, 40:]).max(axis=1) == 0
+    )
+    assert sure.sum() >= 5
+    ratio = values.std(axis=0, ddof=1)[sure] / errors[sure]
+    assert (ratio > 0.5).all() and (ratio < 2).all(), ratio
+    assert ENCODER_COUNTS  # the clean log is quantised: the draws differ in noise alone
+
+
+def test_a_design_that_leaves_a_joint_still_is_not_well_conditioned():
+    """The excitation's condition number is taken on the arm's base columns: coefficients
+    that keep the boom still lose base parameters, which must make the condition worse, not
+    better (as dropping the lost columns did)."""
+    from excavator.analysis import excitation
+
+    model = excavator.load_model(payload="none")
+    design = excitation.design_excitation(model, seed=1, iterations=15)
+    still = design.coefficients.copy()
+    still[1, 1:] = 0.0
+    base = excitation._base_columns(model)
+    assert excitation._condition(model, still, base) > 100 * design.condition

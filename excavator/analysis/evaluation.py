@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from excavator.analysis.identification import identify, weigh
+from excavator.analysis.identification import Identification, identify, weigh
 from excavator.analysis.logs import Log, flat_columns, log_of
 from excavator.analysis.synthetic import NOISE, synthetic_log
 from excavator.dynamics.model import ExcavatorModel
@@ -202,38 +202,44 @@ def evaluate_tip_force(
     }
 
 
+EXCITATION_PERIODS = 7
+"""Periods of the designed excitation logged per payload: 4 x 70 s, 4 min 40 s of logged
+motion in all (the issue allows 5 minutes)."""
+
+
 def evaluate_identification(
     model: ExcavatorModel,
     seed: int = 0,
     noise: float = NOISE,
     truth: ExcavatorModel | None = None,
+    periods: float = EXCITATION_PERIODS,
 ) -> dict[str, Any]:
     """The fit of four calibration cycles of the designed excitation (``excavator.analysis.
-    excitation``, 40 s of logged motion, four payloads) against the truth: the
-    base parameters of the links (not the friction, whose true form differs) whose standard
-    error is under 1 % of their value, their largest relative error; and the cylinder forces
-    it predicts on a held-out cycle (the move with 50 kg, noise-free), RMS error in % of each
-    cylinder's peak. The logs (and the truth the fit is scored against) come from ``truth``
-    (default: ``model``); the fit knows ``model`` only."""
+    excitation``, ``periods`` periods each, four payloads) against the truth: the base
+    parameters of the links (not the friction, whose true form differs) whose standard error
+    is under 1 % of their value, their largest relative error; and the cylinder forces that
+    its physically consistent fit (``identify(..., consistent=True)``, what ``identify
+    --consistent`` writes) and its least squares predict on a held-out cycle (the move with
+    50 kg, noise-free), RMS error in % of each cylinder's peak. The logs (and the truth the
+    fit is scored against) come from ``truth`` (default: ``model``); the fit knows ``model``
+    only."""
     from excavator.analysis.excitation import PERIOD, design_excitation, excitation_reference
-    from excavator.analysis.identification import (
-        measured_torques,
-        payload_torques,
-        regressor,
-        true_parameters,
-    )
-    from excavator.hydraulics.cylinders import cylinder_lengths
+    from excavator.analysis.identification import true_parameters
 
     rated = bucket_load(model.params, "sae").mass
     design = design_excitation(model, seed)
-    reference = excitation_reference(design.coefficients, 1e-3)
+    reference = excitation_reference(design.coefficients, 1e-3, periods)
     payloads = [0.0, rated / 2, rated, 1.2 * rated]
     real = _truth(model, truth)
-    columns = synthetic_log(real, payloads, seed, noise, duration=PERIOD, reference=reference)
+    duration = periods * PERIOD
+    columns = synthetic_log(real, payloads, seed, noise, duration=duration, reference=reference)
     cal = _log_of(model, columns)
     start = time.perf_counter()
     fitted = identify(model, [cal])
     seconds = time.perf_counter() - start
+    start = time.perf_counter()
+    physical = identify(model, [cal], consistent=True)
+    consistent_seconds = time.perf_counter() - start
     inertial = np.abs(fitted.combinations[:, 40:]).max(axis=1) == 0
     exact = fitted.of(true_parameters(real))
     sure = inertial & (fitted.standard_errors < 0.01 * np.abs(fitted.values))
@@ -241,19 +247,28 @@ def evaluate_identification(
     held = _log_of(
         model, synthetic_log(real, [50.0], seed + 7, 0.0, quantise=False, exact_rates=True)
     )
-    predicted = fitted.torques(regressor(model, held)) + 50.0 * payload_torques(model, held)
-    _, dl_dq = cylinder_lengths(model.params, held.q)
-    forces = predicted.reshape(-1, 4) / dl_dq
-    true = measured_torques(model, held) / dl_dq  # the geometry is the file's: exact
-    rms = np.sqrt(np.mean((forces - true) ** 2, axis=0)) / np.abs(true).max(axis=0)
     return {
         "logged_seconds": float(sum(cal.t[b - 1] - cal.t[a] for a, b in cal.segments)),
         "excitation_condition": design.condition,
         "fit_seconds": seconds,
+        "consistent_fit_seconds": consistent_seconds,
         "base_parameters": len(fitted.values),
         "well_determined": int(sure.sum()),
         "largest_error_percent": float(100 * relative.max()) if relative.size else None,
-        "force_rms_percent_of_peak": dict(
-            zip(("swing", "boom", "stick", "bucket"), (100 * rms).tolist(), strict=True)
-        ),
+        "force_rms_percent_of_peak": _held_out_errors(model, physical, held),
+        "least_squares_force_rms_percent_of_peak": _held_out_errors(model, fitted, held),
     }
+
+
+def _held_out_errors(model: ExcavatorModel, fitted: Identification, held: Log) -> dict[str, float]:
+    """RMS error (% of each cylinder's peak) of the cylinder forces ``fitted`` predicts on
+    the noise-free, exact-rate log ``held`` of 50 kg against its pressures' (the geometry is
+    the file's: exact)."""
+    from excavator.analysis.identification import measured_torques, payload_torques, regressor
+    from excavator.hydraulics.cylinders import cylinder_lengths
+
+    predicted = fitted.torques(regressor(model, held)) + 50.0 * payload_torques(model, held)
+    _, dl_dq = cylinder_lengths(model.params, held.q)
+    forces, true = predicted.reshape(-1, 4) / dl_dq, measured_torques(model, held) / dl_dq
+    rms = np.sqrt(np.mean((forces - true) ** 2, axis=0)) / np.abs(true).max(axis=0)
+    return dict(zip(("swing", "boom", "stick", "bucket"), (100 * rms).tolist(), strict=True))

@@ -4,10 +4,11 @@ to make the stacked regressor well conditioned, within what the machine can do.
 Each joint follows q_k(t) = q0_k + sum_l (a_kl sin(l w t) - b_kl cos(l w t)) / (l w), with
 HARMONICS harmonics of a PERIOD s fundamental (a periodic motion: our choice of form). The
 coefficients minimise the condition number of the regressor of ``excavator.analysis.
-identification`` over one period, its columns scaled to unit norm and its dependent columns
-left out, subject to: the joint limits less a MARGIN; each rod's speed under SPEED_SHARE of
-its valve's rated flow over its area (so the pump and valves of the parameter file can
-follow); and the inverse dynamics' cylinder forces within FORCE_SHARE of the relief's.
+identification`` over one period, on the links' base columns of the arm's structure (found
+once at random states), each scaled to unit norm, subject to: the joint limits less a
+MARGIN; each rod's speed under SPEED_SHARE of its valve's rated flow over its area (so the
+pump and valves of the parameter file can follow); and the inverse dynamics' cylinder forces
+within FORCE_SHARE of the relief's.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.optimize
 
-from excavator.analysis.identification import regressor
+from excavator.analysis.identification import RANK_TOLERANCE, ZERO_COLUMN, regressor
 from excavator.analysis.logs import flat_columns, log_of
 from excavator.analysis.simulation import Reference
 from excavator.dynamics.algorithms import inverse_dynamics
@@ -73,16 +74,42 @@ class Excitation(Frozen):
 _TIMES = np.linspace(0.0, PERIOD, SAMPLES, endpoint=False)
 
 
-def _condition(model: ExcavatorModel, coefficients: np.ndarray) -> float:
-    q, qd, qdd = fourier(coefficients, _TIMES)
+def _rows(model: ExcavatorModel, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
+    """The links' columns (4 N, 40) of the regressor at the states (N, 4)."""
     zeros = np.zeros_like(q)
-    columns = {"t": _TIMES, "q": q, "qd": qd, "qdd": qdd, "pA": zeros, "pB": zeros}
-    rows = regressor(model, log_of(flat_columns(columns), model.params, "excitation"))[:, :40]
+    t = np.arange(len(q)) * 0.01
+    columns = {"t": t, "q": q, "qd": qd, "qdd": qdd, "pA": zeros, "pB": zeros}
+    return regressor(model, log_of(flat_columns(columns), model.params, "excitation"))[:, :40]
+
+
+def _base_columns(model: ExcavatorModel) -> np.ndarray:
+    """The links' independent columns: those that QR with column pivoting keeps from the
+    regressor at 200 random states within the joint limits (Gautier's numerical base
+    parameters, as ``identification`` finds them, but of the arm's structure rather than of
+    one motion)."""
+    import scipy.linalg
+
+    rng = np.random.default_rng(0)
+    low, high = model.params.lower_limits, model.params.upper_limits
+    q = rng.uniform(low, high, (SAMPLES, 4))
+    rows = _rows(model, q, rng.normal(size=q.shape), rng.normal(size=q.shape))
     norms = np.linalg.norm(rows, axis=0)
-    used = norms > 1e-9 * norms.max()
-    singular = np.linalg.svd(rows[:, used] / norms[used], compute_uv=False)
-    kept = singular[singular > 1e-8 * singular[0]]
-    return float(kept[0] / kept[-1])
+    used = np.flatnonzero(norms > ZERO_COLUMN * norms.max())
+    _, r, pivots = scipy.linalg.qr(rows[:, used] / norms[used], mode="economic", pivoting=True)
+    diagonal = np.abs(np.diag(r))
+    return np.sort(used[pivots[: int((diagonal > RANK_TOLERANCE * diagonal[0]).sum())]])
+
+
+def _condition(model: ExcavatorModel, coefficients: np.ndarray, base: np.ndarray) -> float:
+    """The condition number of the regressor over a period on the ``base`` columns, each
+    scaled to unit norm: a motion that leaves a base parameter unexcited is infinitely
+    badly conditioned, not better for losing it."""
+    rows = _rows(model, *fourier(coefficients, _TIMES))[:, base]
+    norms = np.linalg.norm(rows, axis=0)
+    if not norms.min() > 0:
+        return math.inf
+    singular = np.linalg.svd(rows / norms, compute_uv=False)
+    return float(singular[0] / singular[-1]) if singular[-1] > 0 else math.inf
 
 
 def _limits(model: ExcavatorModel, coefficients: np.ndarray) -> np.ndarray:
@@ -126,8 +153,10 @@ def design_excitation(model: ExcavatorModel, seed: int = 0, iterations: int = 60
     start[:, 1:] = rng.normal(0.0, 0.05, (4, 2 * HARMONICS))
     flat = start.ravel()
 
+    base = _base_columns(model)
+
     def objective(x: np.ndarray) -> float:
-        return math.log10(_condition(model, x.reshape(start.shape)))
+        return math.log10(_condition(model, x.reshape(start.shape), base))
 
     result = scipy.optimize.minimize(
         objective,
@@ -136,9 +165,22 @@ def design_excitation(model: ExcavatorModel, seed: int = 0, iterations: int = 60
         constraints=[{"type": "ineq", "fun": lambda x: _limits(model, x.reshape(start.shape))}],
         options={"maxiter": iterations},
     )
-    best = result.x if (_limits(model, result.x.reshape(start.shape)) >= -1e-9).all() else flat
-    coefficients = best.reshape(start.shape)
-    return Excitation(coefficients, _condition(model, coefficients), _condition(model, start))
+    coefficients = _feasible(model, result.x.reshape(start.shape), start)
+    return Excitation(
+        coefficients, _condition(model, coefficients, base), _condition(model, start, base)
+    )
+
+
+def _feasible(model: ExcavatorModel, best: np.ndarray, start: np.ndarray) -> np.ndarray:
+    """``best``, or its harmonics shrunk about q0 by the least of 0.1 %, 0.2 %, ... 51.2 % that
+    brings it within every limit (SLSQP may stop a hair outside: by 2.6e-6 on seed 3), or the
+    ``start``."""
+    for shrink in (1.0, *(1 - 1e-3 * 2.0 ** np.arange(10))):
+        candidate = best.copy()
+        candidate[:, 1:] *= shrink
+        if (_limits(model, candidate) >= 0).all():
+            return candidate
+    return start
 
 
 def excitation_reference(coefficients: np.ndarray, dt: float, periods: float = 1.0) -> Reference:

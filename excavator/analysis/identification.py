@@ -129,7 +129,7 @@ class Identification(Frozen):
     """Identified base parameters: ``names`` (each the independent parameter it is built
     on, index ``columns`` in PARAMETER_NAMES), ``combinations`` (r, 52), each base
     parameter as a combination of PARAMETER_NAMES, ``values`` and ``standard_errors`` (r,),
-    ``residual`` (RMS, in weighted units) and ``samples``."""
+    ``residual`` (RMS, in weighted units) and ``rows``, the torque equations fitted."""
 
     names: tuple[str, ...]
     columns: np.ndarray
@@ -137,7 +137,7 @@ class Identification(Frozen):
     values: np.ndarray
     standard_errors: np.ndarray
     residual: float
-    samples: int
+    rows: int
 
     def torques(self, rows: np.ndarray) -> np.ndarray:
         """Predicted torques of a ``regressor`` (4 N, 52) (N m, flat): its independent
@@ -195,7 +195,7 @@ def consistent_parameters(
     fit = cp.sum_squares((r[:, :-1] @ cp.diag(1 / scale)) @ x - r[:, -1])
     pi = cp.multiply(1 / scale, x)
     relative = 1 / (np.abs(prior) + 1e-3 * np.abs(prior).max())  # each parameter's own size
-    pull = prior_weight * cp.sum_squares(cp.multiply(relative, pi - prior))
+    pull = prior_weight * cp.sum_squares(cp.multiply(relative[:40], pi[:40] - prior[:40]))
     untouched = np.flatnonzero(norms <= ZERO_COLUMN * norms.max())
     constraints = [
         pi[40:] >= 0,
@@ -221,24 +221,104 @@ def consistent_parameters(
     return np.asarray(x.value) / scale
 
 
+EQUATION_SIGMA = 0.04
+"""The equations' filter (s): before the fit, each row of the regressor and the measured
+torque it must match are convolved with one Gaussian of this standard deviation (parallel
+filtering: tau = Y pi holds for the filtered rows wherever Y is linear in the filtered
+signals, as it is in qdd; our choice of filter). It averages the pressure noise and the
+encoders' quantisation steps out of the accelerations before they meet, a -3 dB band of
+3.3 Hz (0.1325 / sigma)."""
+DECIMATION = 0.08
+"""Seconds between the filtered rows kept, twice EQUATION_SIGMA: there the filtered noise's
+correlation has fallen to exp(-1), so the residuals are near independent and the least
+squares' standard errors honest (every 10 ms row kept, they came out two to three times
+smaller than the spread over noise draws on the evaluation's logs; every 80 ms, within it)."""
+SLOW_ROD = 0.01
+"""Rod speed (m/s) under which a joint's rows are left out, wherever the rod is this slow
+within the filter's reach: about a reversal the seals' friction has a Stribeck hump and
+presliding (Simscape's seal model puts the hump within 0.01 m/s: FIELD-NOTES), which
+FRICTION does not model. On the evaluation's logs with exact rates and no noise, the
+well-determined base parameters came out up to 5.9 % off with every row in, 1.2 % with
+this cut, 0.7 % at 0.04 m/s; but 0.04 m/s left too little of the swing's slow rod, whose
+least-squares forces on the held-out move then went 25-80 % wrong on 5 of 10 seeds."""
+
+
+def _step(log: Log) -> float:
+    return float(np.median(np.diff(log.t))) if len(log.t) > 1 else 1.0
+
+
+def _every(log: Log) -> int:
+    """Samples between the filtered rows kept (DECIMATION)."""
+    return max(1, round(DECIMATION / _step(log)))
+
+
+def _smooth(log: Log, values: np.ndarray) -> np.ndarray:
+    """``values`` of one segment (along axis 0) convolved with the EQUATION_SIGMA Gaussian."""
+    from scipy.ndimage import gaussian_filter1d
+
+    return gaussian_filter1d(values, EQUATION_SIGMA / _step(log), axis=0, mode="nearest")
+
+
+def _reach(log: Log) -> int:
+    """Samples the EQUATION_SIGMA Gaussian reaches either side (four sigma)."""
+    return math.ceil(4 * EQUATION_SIGMA / _step(log))
+
+
+def _kept(log: Log, start: int, stop: int) -> np.ndarray:
+    """The samples of the segment ``start:stop`` whose filtered rows are kept: trusted,
+    beyond the filter's reach of either end, one every DECIMATION."""
+    keep = np.zeros(stop - start, dtype=bool)
+    keep[_reach(log) : stop - start - _reach(log) : _every(log)] = True
+    return keep & log.trusted[start:stop]
+
+
+def _moving(model: ExcavatorModel, log: Log) -> np.ndarray:
+    """(N, 4) whether each joint's rod is faster than SLOW_ROD throughout the filter's reach
+    of each sample, within its segment."""
+    from scipy.ndimage import minimum_filter1d
+
+    _, dl_dq = cylinder_lengths(model.params, log.q)
+    speed, out = np.abs(dl_dq * log.qd), np.zeros(log.q.shape, dtype=bool)
+    for start, stop in log.segments:
+        slowest = minimum_filter1d(speed[start:stop], 2 * _reach(log) + 1, axis=0)
+        out[start:stop] = slowest > SLOW_ROD
+    return out
+
+
+def _filtered(model: ExcavatorModel, log: Log) -> tuple[np.ndarray, np.ndarray]:
+    """One log's rows (m, 52) and targets (m,) after the parallel filter (EQUATION_SIGMA),
+    weighted (``noise_weights``), cut (SLOW_ROD, the filter's reach at a segment's ends, the
+    untrusted samples) and decimated (DECIMATION): the measured torques less the payload's."""
+    n = len(log.t)
+    rows = regressor(model, log).reshape(n, 4, -1)
+    target = measured_torques(model, log)
+    if log.payload is not None:
+        target = target - log.payload[:, None] * payload_torques(model, log).reshape(n, 4)
+    weight = noise_weights(model, log).reshape(n, 4) * _moving(model, log)
+    out_rows, out_targets = [], []
+    for start, stop in log.segments:
+        index = _kept(log, start, stop)
+        w = weight[start:stop][index]
+        smooth = _smooth(log, rows[start:stop])[index]
+        torque = _smooth(log, target[start:stop])[index]
+        kept = w.ravel() > 0
+        out_rows.append((smooth * w[..., None]).reshape(-1, rows.shape[2])[kept])
+        out_targets.append((torque * w).ravel()[kept])
+    if not out_rows:
+        return np.zeros((0, len(PARAMETER_NAMES))), np.zeros(0)
+    return np.vstack(out_rows), np.concatenate(out_targets)
+
+
 def _stacked(model: ExcavatorModel, logs: list[Log]) -> tuple[np.ndarray, np.ndarray]:
-    """The weighted, trusted rows of ``logs``: regressor and measured torques less payloads."""
-    rows, targets, weights = [], [], []
-    for log in logs:
-        rows.append(regressor(model, log))
-        target = measured_torques(model, log).ravel()
-        if log.payload is not None:
-            target = target - np.repeat(log.payload, 4) * payload_torques(model, log)
-        targets.append(target)
-        weights.append(noise_weights(model, log) * np.repeat(log.trusted, 4))
-    weight = np.concatenate(weights)
-    kept = weight > 0
-    return (np.vstack(rows) * weight[:, None])[kept], (np.concatenate(targets) * weight)[kept]
+    """The rows of every log (``_filtered``), stacked."""
+    parts = [_filtered(model, log) for log in logs]
+    return np.vstack([w for w, _ in parts]), np.concatenate([y for _, y in parts])
 
 
 def identify(model: ExcavatorModel, logs: list[Log], consistent: bool = False) -> Identification:
     """Weighted least squares (``noise_weights``) of the base parameters on ``logs``, each
-    log's known ``payload`` taken out first (a log without one is taken as empty). The
+    log's known ``payload`` taken out first (a log without one is taken as empty), on the
+    rows of the parallel filter (``_filtered``: EQUATION_SIGMA, SLOW_ROD, DECIMATION). The
     reported residual is in weighted units (N m over the torque's noise scale, m^2). With
     ``consistent``, the values are those of ``consistent_parameters`` (physical links,
     non-negative friction), and the standard errors still the least squares'."""
@@ -254,6 +334,11 @@ def identify(model: ExcavatorModel, logs: list[Log], consistent: bool = False) -
 def _fit(w: np.ndarray, y: np.ndarray) -> Identification:
     import scipy.linalg
 
+    if not len(y):
+        raise ExcavatorError(
+            f"the logs have no usable stretch: a fit needs rods moving faster than {SLOW_ROD:g} "
+            f"m/s for over {8 * EQUATION_SIGMA:g} s within a segment"
+        )
     scale = np.linalg.norm(w, axis=0)
     used = scale > ZERO_COLUMN * scale.max()  # a column the logs do not touch at all
     scaled = w[:, used] / scale[used]
@@ -286,7 +371,7 @@ def _fit(w: np.ndarray, y: np.ndarray) -> Identification:
         values,
         np.sqrt(np.maximum(np.diag(covariance), 0)),
         float(np.sqrt(np.mean(residual**2))),
-        len(y) // 4,
+        len(y),
     )
 
 
@@ -301,6 +386,8 @@ class Weighing(Frozen):
     quasistatic: np.ndarray
 
 
+WEIGH_ROWS = 10
+"""Fewest moving rows (SLOW_ROD) a carry is weighed on; with fewer, on all its rows."""
 CARRY_MIN = 5.0
 """Least payload (kg) a cycle must seem to carry for the weigher to look for its carry."""
 CARRY_SHARE = 0.5
@@ -345,33 +432,35 @@ def carry_window(log: Log, start: int, stop: int, yp: np.ndarray, r: np.ndarray)
 
 def weigh(model: ExcavatorModel, fitted: Identification, log: Log) -> Weighing:
     """Per segment, the payload that best explains what the fitted model leaves over,
-    m = y_p . r / y_p . y_p over every sample and joint of its carry (``carry_window``: a
-    cycle fills, lifts, swings and dumps) (full dynamics, rows weighted by ``noise_weights``;
-    trusted samples), with its standard error from the residual; and the quasistatic
-    estimate from the boom torque with gravity alone over the same samples, the dynamics
-    ignored."""
+    m = y_p . r / y_p . y_p over every joint of its carry (``carry_window``: a cycle fills,
+    lifts, swings and dumps), with the full dynamics: y_p and r weighted by ``noise_weights``
+    and filtered as the identification's equations are (``_smooth``, decimated by
+    DECIMATION), its standard error from their residual; and the quasistatic estimate from
+    the boom torque with gravity alone over the same samples, the dynamics ignored."""
     rows, measured = regressor(model, log), measured_torques(model, log)
-    weight = noise_weights(model, log) * np.repeat(log.trusted, 4)
-    y_p = payload_torques(model, log) * weight
-    left = (measured.ravel() - fitted.torques(rows)) * weight
+    weight = noise_weights(model, log).reshape(-1, 4)
+    y_p = payload_torques(model, log).reshape(-1, 4) * weight
+    left = (measured.ravel() - fitted.torques(rows)).reshape(-1, 4) * weight
     zero = np.zeros_like(log.q)
     gravity = inverse_dynamics(_empty(model), log.q, zero, zero)[:, 1]
     per_kg = inverse_dynamics(load_model(model.params, 1.0), log.q, zero, zero)[:, 1] - gravity
     boom = measured[:, 1] - gravity
+    moving_rows = _moving(model, log)
     masses, errors, quasistatic = [], [], []
     for start, stop in log.segments:
-        piece = slice(4 * start, 4 * stop)
-        carry = carry_window(
-            log, start, stop, y_p[piece].reshape(-1, 4), left[piece].reshape(-1, 4)
-        )
-        kept = (weight[piece] > 0) & np.repeat(carry, 4)
-        yp, r = y_p[piece][kept], left[piece][kept]
+        yp, r = (_smooth(log, x[start:stop]) for x in (y_p, left))
+        carry = carry_window(log, start, stop, yp, r)
+        held = log.trusted[start:stop] & carry
+        kept = _kept(log, start, stop) & carry
+        moving = moving_rows[start:stop][kept].ravel()
+        if moving.sum() < WEIGH_ROWS:  # a carry held still: its rows at rest, friction and all
+            moving[:] = True
+        yp, r = yp[kept].ravel()[moving], r[kept].ravel()[moving]
         mass = float(yp @ r / (yp @ yp))
         noise = r - mass * yp
         sigma2 = float(noise @ noise) / max(len(r) - 1, 1)
         masses.append(mass)
         errors.append(float(np.sqrt(sigma2 / (yp @ yp))))
-        held = log.trusted[start:stop] & carry
         quasistatic.append(float(np.median((boom / per_kg)[start:stop][held])))
     return Weighing(np.array(masses), np.array(errors), np.array(quasistatic))
 

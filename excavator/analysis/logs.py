@@ -8,12 +8,16 @@ force on the teeth, for an evaluation; the estimators never read it). Samples ar
 spaced within each segment; a gap of more than twice the step starts a new segment (a log of
 separate cycles).
 
-Where the rates are not both logged they are taken by a Savitzky-Golay filter (a cubic
-fitted to a centred window of ``WINDOW`` s, differentiated: Savitzky and Golay, Anal. Chem.
-36, 1964; ``scipy.signal.savgol_filter``), and the same filter smooths the angles and the
-pressures, so that the torques and the accelerations see the same smoothing. Centred, it has
-no lag: it needs the samples after each one, so it serves logs after the fact, not a
-controller in the loop.
+Where the rates are not both logged they are taken by Gaussian derivative filters: the angles
+convolved with a Gaussian of RATE_SIGMA s and with its first and second derivatives
+(``scipy.ndimage.gaussian_filter1d``), and the pressures with the same Gaussian. Convolution
+commutes with differentiation, so the accelerations are the second derivative of the very
+angles the filter gives, and a torque linear in them (M qdd at a slowly changing pose) is
+smoothed exactly as the pressures that measure it are: no filter bias between the two sides
+of eq. 19. (A Savitzky-Golay filter's derivative kernels are not its smoothing kernel's
+derivatives: on the evaluation's logs that mismatch biased identified base parameters by up to
+13 % on noise-free logs.) Centred, the filter has no lag: it needs the samples after each
+one, so it serves logs after the fact, not a controller in the loop.
 """
 
 from __future__ import annotations
@@ -31,7 +35,7 @@ from excavator.frozen import Frozen
 from excavator.machine.parameters import Parameters
 from excavator.machine.text import read_text, short
 
-__all__ = ["LOG_COLUMNS", "WINDOW", "Log", "flat_columns", "load_log", "log_of", "log_text"]
+__all__ = ["LOG_COLUMNS", "RATE_SIGMA", "Log", "flat_columns", "load_log", "log_of", "log_text"]
 
 LOG_COLUMNS = (
     "t",
@@ -48,11 +52,14 @@ OPTIONAL = (
     "fy",
     "fz",
 )
-WINDOW = 0.11
-"""The Savitzky-Golay window (s): 11 samples at 100 Hz, a cubic. Of 0.07, 0.11, 0.15 and 0.21 s
-tried on the evaluation's synthetic logs, 0.11 fitted and estimated the tooth force best and
-weighed as well as 0.07: a shorter window passes the encoders' quantisation into the
-accelerations, a longer one smooths away the motion's own changes."""
+RATE_SIGMA = 0.02
+"""The rate filter's standard deviation (s): 2 samples at 100 Hz, a -3 dB band of 6.6 Hz
+(0.1325 / sigma). Light, so that the hydraulic motion's fast changes survive; the
+identification filters its equations further (``excavator.analysis.identification``)."""
+TRUNCATE = 6.0
+"""The Gaussian kernels reach RATE_SIGMA times this either side: at 4 (scipy's default)
+the truncated second-derivative kernel, at 2 samples, gives the second derivative of t^2 as
+1.78, at 6 as 2 to 4e-6."""
 MAX_LOG_BYTES = 256 * 2**20
 BYTES_PER_ROW = 4096
 """Memory (bytes) one row of a log takes while it is read and fitted: an estimate, rounded up
@@ -65,8 +72,8 @@ MAX_PRESSURE = 1e9
 class Log(Frozen):
     """A checked log: ``t`` (N,), ``q``, ``qd``, ``qdd``, ``p_a``, ``p_b`` (N, 4) in SI,
     ``payload`` (N,) kg or None, ``segments``, the (start, stop) index of each evenly
-    sampled piece, and ``trusted`` (N,), False within half a rate window of a segment's ends,
-    where estimated rates rest on a one-sided fit."""
+    sampled piece, and ``trusted`` (N,), False within the rate filter's reach of a segment's
+    ends, where estimated rates rest on a one-sided fit."""
 
     t: np.ndarray
     q: np.ndarray
@@ -131,26 +138,32 @@ def _segments(path: Path | str, t: np.ndarray) -> tuple[tuple[int, int], ...]:
     return tuple(out)
 
 
-def _window(dt: float) -> int:
-    """The rate filter's window in samples: odd, WINDOW s, at least 5."""
-    return max(5, 2 * round(WINDOW / dt / 2) + 1)
+def _reach(dt: float) -> int:
+    """Samples the rate filter reaches either side: where fewer are left, the rates rest on
+    a one-sided fit."""
+    return math.ceil(TRUNCATE * RATE_SIGMA / dt)
 
 
 def _rate(
     values: np.ndarray, dt: float, order: int, segments: tuple[tuple[int, int], ...]
 ) -> np.ndarray:
     """The ``order``-th derivative (0: the smoothed values) of each segment of ``values``."""
-    from scipy.signal import savgol_filter
+    from scipy.ndimage import gaussian_filter1d
 
-    window = _window(dt)
     out = np.empty_like(values)
     for start, stop in segments:
         piece = values[start:stop]
-        if len(piece) < window:
+        if len(piece) < 2 * _reach(dt) + 1:
             raise ExcavatorError(
-                f"a segment of {len(piece)} samples is shorter than the {window}-sample rate window"
+                f"a segment of {len(piece)} samples is shorter than the rate filter's "
+                f"{2 * _reach(dt) + 1}"
             )
-        out[start:stop] = savgol_filter(piece, window, 3, deriv=order, delta=dt, axis=0)
+        out[start:stop] = (
+            gaussian_filter1d(
+                piece, RATE_SIGMA / dt, axis=0, order=order, mode="nearest", truncate=TRUNCATE
+            )
+            / dt**order
+        )
     return out
 
 
@@ -185,7 +198,7 @@ def log_of(column: dict[str, np.ndarray], params: Parameters, path: Path | str =
     angles, rates, accelerations = (_rate(q, dt, order, segments) for order in (0, 1, 2))
     p_a, p_b = (_rate(p, dt, 0, segments) for p in (p_a, p_b))
     trusted = np.ones(len(t), dtype=bool)
-    half = _window(dt) // 2
+    half = _reach(dt)
     for start, stop in segments:
         trusted[start : start + half] = trusted[stop - half : stop] = False
     return Log(t, angles, rates, accelerations, p_a, p_b, payload, segments, trusted)

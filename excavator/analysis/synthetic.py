@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from excavator.analysis.actuation import hydraulic_simulation
+from excavator.analysis.actuation import HydraulicSimulation, hydraulic_simulation
 from excavator.analysis.logs import BYTES_PER_ROW
 from excavator.analysis.simulation import Reference
 from excavator.budget import require
@@ -76,15 +76,16 @@ def synthetic_log(
     reference: Reference | None = None,
     fill_dump: bool = False,
 ) -> dict[str, np.ndarray]:
-    """The columns of a log (``excavator.analysis.logs``): one move cycle per payload (kg)
-    on ``model``'s machine and circuit, sampled at RATE, with ``noise`` and quantisation;
+    """The columns of a log (``excavator.analysis.logs``): one move cycle per payload (kg) on
+    ``model``'s machine and circuit, sampled at RATE, with ``noise`` and quantisation;
     ``exact_rates`` adds the simulation's own qd and qdd (qdd by Pinocchio's ABA under the
-    logged torques), for noise-free checks; ``tip_force``, N in frame I, (3,) or one row per
-    1 ms step of a cycle, pushes on the teeth (the true force is added as columns
-    ``fx``, ``fy``, ``fz``, which a log reader ignores); each cycle tracks ``reference`` (of
-    1 ms steps) instead of the move, if given. With ``fill_dump``, each cycle is 4.5 s of the
-    move that fills, carries and dumps its payload (``fill_dump_payload``): the bucket is
-    empty but in CARRY, whose payload the ``payload`` column gives."""
+    cylinders' net forces, the seals' friction taken off), for noise-free checks;
+    ``tip_force``, N in frame I, (3,) or one row per 1 ms step of a cycle, pushes on the
+    teeth (the true force is added as columns ``fx``, ``fy``, ``fz``, which a log reader
+    ignores); each cycle tracks ``reference`` (of 1 ms steps) instead of the move, if given.
+    With ``fill_dump``, each cycle is 4.5 s of the move that fills, carries and dumps its
+    payload (``fill_dump_payload``): the bucket is empty but in CARRY, whose payload the
+    ``payload`` column gives."""
     if fill_dump:
         if exact_rates:
             raise ExcavatorError("exact rates need cycles of a constant payload, not fill_dump")
@@ -111,7 +112,8 @@ def synthetic_log(
         push = np.broadcast_to(np.zeros(3) if tip_force is None else tip_force, (steps, 3))
         pushed = np.vstack([push, push[-1:]])[rows]  # at the samples
         if exact_rates:
-            columns["qd"], columns["qdd"] = qd, _accelerations(plant, q, qd, p_a, p_b, pushed)
+            force = _net_forces(plant, sim)[rows]
+            columns["qd"], columns["qdd"] = qd, _accelerations(plant, q, qd, force, pushed)
         if tip_force is not None:
             columns.update(fx=pushed[:, 0], fy=pushed[:, 1], fz=pushed[:, 2])
         for name, values in columns.items():
@@ -126,19 +128,24 @@ def synthetic_log(
     return out
 
 
+def _net_forces(plant: ExcavatorModel, sim: HydraulicSimulation) -> np.ndarray:
+    """(steps + 1, 4) the cylinders' net rod forces (N) of a run. The start's row is the
+    pressures' force: the engine reports it as the first step's, and at rest with relaxed
+    bristles (z = 0) the seals hold nothing."""
+    cap, annulus = areas(plant.params)
+    force = sim.sides("force").copy()
+    force[0] = sim.sides("pA")[0] * cap - sim.sides("pB")[0] * annulus
+    return force
+
+
 def _accelerations(
-    plant: ExcavatorModel,
-    q: np.ndarray,
-    qd: np.ndarray,
-    p_a: np.ndarray,
-    p_b: np.ndarray,
-    tip_force: np.ndarray,
+    plant: ExcavatorModel, q: np.ndarray, qd: np.ndarray, force: np.ndarray, tip_force: np.ndarray
 ) -> np.ndarray:
-    """qdd by ABA under the pressures' torques (eq. 19) and the tip force: exact where the
-    seals have no friction."""
+    """qdd by ABA under the torques of the cylinders' net rod forces ``force`` (N: the
+    pressures' less the seals' friction, as the simulation drives the arm; eq. 19) and the
+    tip force: the arm's true accelerations at the samples."""
     from excavator.kinematics.frames import tip_force_torques
 
-    cap, annulus = areas(plant.params)
     _, dl_dq = cylinder_lengths(plant.params, q)
-    tau = (p_a * cap - p_b * annulus) * dl_dq + tip_force_torques(plant.params, q, tip_force)
+    tau = force * dl_dq + tip_force_torques(plant.params, q, tip_force)
     return np.array([pin.aba(plant.model, plant.data, *x) for x in zip(q, qd, tau, strict=True)])

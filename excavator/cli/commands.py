@@ -912,7 +912,7 @@ def _fit_record(fit: Any, seconds: float) -> dict[str, Any]:
         "columns": [int(c) for c in fit.columns],
         "combinations": fit.combinations.tolist(),
         "residual": fit.residual,
-        "samples": fit.samples,
+        "rows": fit.rows,
         "fit_seconds": seconds,
     }
 
