@@ -121,7 +121,7 @@ def test_weighing_on_noisy_logs_beats_the_quasistatic_weigher(quiet_model):
     cal = _as_log(model, synthetic_log(model, [0.0, 43.39, 86.78, 104.1], seed=11))
     truth = np.array([5.0, 20.0, 35.0, 50.0, 65.0, 80.0, 95.0, 104.0])
     test = _as_log(model, synthetic_log(model, list(truth), seed=12))
-    result = ident.weigh(model, ident.identify(model, [cal]), test)
+    result = ident.weigh(model, ident.identify(model, [cal], slow_rod=0.0), test)
     rms = np.sqrt(np.mean((result.mass - truth) ** 2))
     quasistatic = np.sqrt(np.mean((result.quasistatic - truth) ** 2))
     assert rms < 0.015 * 86.78 and quasistatic > 3 * rms
@@ -135,9 +135,10 @@ def test_the_commands_chain_a_synthetic_log_to_a_payload(tmp_path, capsys):
         == 0
     )
     assert main(["synth-log", "--payloads", "30,70", "--seed", "2", "--output", str(test)]) == 0
-    assert main(["identify", str(cal), "--output", str(fit)]) == 0
+    assert main(["identify", str(cal), "--slow-rod", "0", "--output", str(fit)]) == 0
     record = json.loads(fit.read_text())
     assert record["fit_seconds"] < 10 and len(record["base_parameters"]) > 20
+    assert record["slow_rod"] == 0
     if importlib.util.find_spec("cvxpy") is not None:
         assert (
             main(["identify", str(cal), "--consistent", "--output", str(tmp_path / "c.json")]) == 0
@@ -341,10 +342,11 @@ def test_weighing_fill_and_dump_cycles_finds_their_carry(quiet_model):
     dig = dig_profile(4500, 1e-3, 16e3, FILL)
     columns = synthetic_log(model, list(truth), seed=12, fill_dump=True, tip_force=dig)
     test = _as_log(model, columns)
-    result = ident.weigh(model, ident.identify(model, [cal]), test)
+    result = ident.weigh(model, ident.identify(model, [cal], slow_rod=0.0), test)
     assert np.sqrt(np.mean((result.mass - truth) ** 2)) < 0.015 * 86.78
     assert abs(result.mass[0]) < 0.015 * 86.78
-    residual = ident.measured_torques(model, test).ravel() - ident.identify(model, [cal]).torques(
+    fitted = ident.identify(model, [cal], slow_rod=0.0)
+    residual = ident.measured_torques(model, test).ravel() - fitted.torques(
         ident.regressor(model, test)
     )
     start, stop = test.segments[-1]
@@ -452,3 +454,50 @@ def test_a_design_that_leaves_a_joint_still_is_not_well_conditioned():
     still[1, 1:] = 0.0
     base = excitation._base_columns(model)
     assert excitation._condition(model, still, base) > 100 * design.condition
+
+
+@pytest.mark.parametrize("value", ["-0.1", "2", "nan", "fast"])
+def test_a_bad_slow_rod_gets_one_line(tmp_path, capsys, value):
+    assert main(["identify", str(tmp_path / "none.csv"), "--slow-rod", value]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--slow-rod" in err[0]
+
+
+@pytest.mark.parametrize("value", ["-1", "true", '"0.01"'])
+def test_a_fit_with_a_bad_slow_rod_gets_one_line(tmp_path, capsys, value):
+    """A fit file's slow_rod must be a rod speed: the weigher leaves out the rows it says."""
+    fit = {
+        "schema": "excavator-fit/1",
+        "base_parameters": [{"name": "boom.m", "value": 1.0, "standard_error": 0.1}],
+        "columns": [10],
+        "combinations": [[1.0 if j == 10 else 0.0 for j in range(52)]],
+    }
+    path = tmp_path / "fit.json"
+    path.write_text(json.dumps(fit)[:-1] + f', "slow_rod": {value}}}')
+    log = tmp_path / "log.csv"
+    log.write_text("t,q1,q2,q3,q4,pA1,pA2,pA3,pA4,pB1,pB2,pB3,pB4\n")
+    assert main(["weigh", str(log), "--fit", str(path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "slow_rod" in err[0], err
+
+
+def test_evaluate_says_so_when_no_base_parameter_is_well_determined():
+    """The evaluation's paragraph with no well-determined parameter (largest error None)."""
+    from excavator.cli.commands import _identification_lines
+
+    forces = dict.fromkeys(("swing", "boom", "stick", "bucket"), 1.0)
+    record = {
+        "logged_seconds": 40.0,
+        "excitation_condition": 5.0,
+        "fit_seconds": 0.1,
+        "consistent_fit_seconds": 0.5,
+        "base_parameters": 30,
+        "well_determined": 0,
+        "within_two_percent": 0,
+        "largest_error_percent": None,
+        "force_rms_percent_of_peak": forces,
+        "least_squares_force_rms_percent_of_peak": forces,
+    }
+    (line,) = _identification_lines(record)
+    assert "0 of the links' with a standard error under 1 %, 0 of them within 2 %" in line
+    assert "largest error" not in line

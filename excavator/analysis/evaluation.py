@@ -101,7 +101,7 @@ def evaluate_weighing(
     for level, noise in enumerate(noises):
         cal = _log(real, calibration, seed + 1000 * level, noise)
         start = time.perf_counter()
-        fitted = identify(model, [cal])
+        fitted = identify(model, [cal], slow_rod=0.0)  # a weigher's calibration: every row
         seconds = max(seconds, time.perf_counter() - start)
         test = _log(
             real, list(loads), seed + 1000 * level + 1, noise, fill_dump=True, tip_force=dig
@@ -176,7 +176,8 @@ def evaluate_tip_force(
     breakout = digging_forces(model.params).bucket_breakout
     rated = bucket_load(model.params, "sae").mass
     real = _truth(model, truth)
-    fitted = identify(model, [_log(real, [0.0, rated / 2, rated, 1.2 * rated], seed, noise)])
+    calibration = _log(real, [0.0, rated / 2, rated, 1.2 * rated], seed, noise)
+    fitted = identify(model, [calibration], slow_rod=0.0)  # as a weigher's: every row
     push = dig_profile(3000, 1e-3, breakout)
     payloads = list(np.random.default_rng(seed).uniform(0.0, 1.2 * rated, cycles))
     columns = synthetic_log(real, payloads, seed + 1, noise, tip_force=push)
@@ -254,6 +255,7 @@ def evaluate_identification(
         "consistent_fit_seconds": consistent_seconds,
         "base_parameters": len(fitted.values),
         "well_determined": int(sure.sum()),
+        "within_two_percent": int((relative < 0.02).sum()),
         "largest_error_percent": float(100 * relative.max()) if relative.size else None,
         "force_rms_percent_of_peak": _held_out_errors(model, physical, held),
         "least_squares_force_rms_percent_of_peak": _held_out_errors(model, fitted, held),

@@ -129,7 +129,9 @@ class Identification(Frozen):
     """Identified base parameters: ``names`` (each the independent parameter it is built
     on, index ``columns`` in PARAMETER_NAMES), ``combinations`` (r, 52), each base
     parameter as a combination of PARAMETER_NAMES, ``values`` and ``standard_errors`` (r,),
-    ``residual`` (RMS, in weighted units) and ``rows``, the torque equations fitted."""
+    ``residual`` (RMS, in weighted units), ``rows``, the torque equations fitted, and
+    ``slow_rod`` (m/s), under which rod speed its rows were left out (``weigh`` leaves out
+    the same)."""
 
     names: tuple[str, ...]
     columns: np.ndarray
@@ -138,6 +140,7 @@ class Identification(Frozen):
     standard_errors: np.ndarray
     residual: float
     rows: int
+    slow_rod: float = 0.0
 
     def torques(self, rows: np.ndarray) -> np.ndarray:
         """Predicted torques of a ``regressor`` (4 N, 52) (N m, flat): its independent
@@ -158,6 +161,28 @@ def true_parameters(model: ExcavatorModel, friction: np.ndarray | None = None) -
     return np.concatenate([inertial, np.zeros(12) if friction is None else friction])
 
 
+EQUATION_SIGMA = 0.04
+"""The equations' filter (s): before the fit, each row of the regressor and the measured
+torque it must match are convolved with one Gaussian of this standard deviation (parallel
+filtering: tau = Y pi holds for the filtered rows wherever Y is linear in the filtered
+signals, as it is in qdd; our choice of filter). It averages the pressure noise and the
+encoders' quantisation steps out of the accelerations before they meet, a -3 dB band of
+3.3 Hz (0.1325 / sigma)."""
+DECIMATION = 0.08
+"""Seconds between the filtered rows kept, twice EQUATION_SIGMA: there the filtered noise's
+correlation has fallen to exp(-1), so the residuals are near independent and the least
+squares' standard errors honest (every 10 ms row kept, they came out two to three times
+smaller than the spread over noise draws on the evaluation's logs; every 80 ms, within it)."""
+SLOW_ROD = 0.01
+"""Rod speed (m/s) under which a joint's rows are left out, wherever the rod is this slow
+within the filter's reach: about a reversal the seals' friction has a Stribeck hump and
+presliding (Simscape's seal model puts the hump within 0.01 m/s: FIELD-NOTES), which
+FRICTION does not model. On the evaluation's logs with exact rates and no noise, the
+well-determined base parameters came out up to 5.9 % off with every row in, 1.2 % with
+this cut, 0.7 % at 0.04 m/s; but 0.04 m/s left too little of the swing's slow rod, whose
+least-squares forces on the held-out move then went 25-80 % wrong on 5 of 10 seeds."""
+
+
 def pseudo_inertia(parameters: np.ndarray) -> np.ndarray:
     """The 4x4 pseudo-inertia of one link's 10 dynamic parameters (Pinocchio's order: m, m c,
     then the inertia about the link's origin Ixx, Ixy, Iyy, Ixz, Iyz, Izz),
@@ -175,7 +200,10 @@ def pseudo_inertia(parameters: np.ndarray) -> np.ndarray:
 
 
 def consistent_parameters(
-    model: ExcavatorModel, logs: list[Log], prior_weight: float = 1e-4
+    model: ExcavatorModel,
+    logs: list[Log],
+    prior_weight: float = 1e-4,
+    slow_rod: float = SLOW_ROD,
 ) -> np.ndarray:
     """The full parameters (52,) that fit ``logs`` best (weighted least squares, as
     ``identify``) among physical ones: each link's pseudo-inertia positive semidefinite, its
@@ -185,7 +213,7 @@ def consistent_parameters(
     ``prior_weight``, towards them. Needs the extra ``[identify]``."""
     import cvxpy as cp
 
-    w, y = _stacked(model, logs)
+    w, y = _stacked(model, logs, slow_rod)
     _, r = np.linalg.qr(np.column_stack([w, y]))  # the same least squares, 53 rows
     r = r / np.abs(r[:, -1]).max()
     norms = np.linalg.norm(r[:, :-1], axis=0)
@@ -221,28 +249,6 @@ def consistent_parameters(
     return np.asarray(x.value) / scale
 
 
-EQUATION_SIGMA = 0.04
-"""The equations' filter (s): before the fit, each row of the regressor and the measured
-torque it must match are convolved with one Gaussian of this standard deviation (parallel
-filtering: tau = Y pi holds for the filtered rows wherever Y is linear in the filtered
-signals, as it is in qdd; our choice of filter). It averages the pressure noise and the
-encoders' quantisation steps out of the accelerations before they meet, a -3 dB band of
-3.3 Hz (0.1325 / sigma)."""
-DECIMATION = 0.08
-"""Seconds between the filtered rows kept, twice EQUATION_SIGMA: there the filtered noise's
-correlation has fallen to exp(-1), so the residuals are near independent and the least
-squares' standard errors honest (every 10 ms row kept, they came out two to three times
-smaller than the spread over noise draws on the evaluation's logs; every 80 ms, within it)."""
-SLOW_ROD = 0.01
-"""Rod speed (m/s) under which a joint's rows are left out, wherever the rod is this slow
-within the filter's reach: about a reversal the seals' friction has a Stribeck hump and
-presliding (Simscape's seal model puts the hump within 0.01 m/s: FIELD-NOTES), which
-FRICTION does not model. On the evaluation's logs with exact rates and no noise, the
-well-determined base parameters came out up to 5.9 % off with every row in, 1.2 % with
-this cut, 0.7 % at 0.04 m/s; but 0.04 m/s left too little of the swing's slow rod, whose
-least-squares forces on the held-out move then went 25-80 % wrong on 5 of 10 seeds."""
-
-
 def _step(log: Log) -> float:
     return float(np.median(np.diff(log.t))) if len(log.t) > 1 else 1.0
 
@@ -272,29 +278,29 @@ def _kept(log: Log, start: int, stop: int) -> np.ndarray:
     return keep & log.trusted[start:stop]
 
 
-def _moving(model: ExcavatorModel, log: Log) -> np.ndarray:
-    """(N, 4) whether each joint's rod is faster than SLOW_ROD throughout the filter's reach
-    of each sample, within its segment."""
+def _moving(model: ExcavatorModel, log: Log, slow_rod: float) -> np.ndarray:
+    """(N, 4) whether each joint's rod is faster than ``slow_rod`` (m/s) throughout the
+    filter's reach of each sample, within its segment."""
     from scipy.ndimage import minimum_filter1d
 
     _, dl_dq = cylinder_lengths(model.params, log.q)
     speed, out = np.abs(dl_dq * log.qd), np.zeros(log.q.shape, dtype=bool)
     for start, stop in log.segments:
         slowest = minimum_filter1d(speed[start:stop], 2 * _reach(log) + 1, axis=0)
-        out[start:stop] = slowest > SLOW_ROD
+        out[start:stop] = slowest > slow_rod
     return out
 
 
-def _filtered(model: ExcavatorModel, log: Log) -> tuple[np.ndarray, np.ndarray]:
+def _filtered(model: ExcavatorModel, log: Log, slow_rod: float) -> tuple[np.ndarray, np.ndarray]:
     """One log's rows (m, 52) and targets (m,) after the parallel filter (EQUATION_SIGMA),
-    weighted (``noise_weights``), cut (SLOW_ROD, the filter's reach at a segment's ends, the
+    weighted (``noise_weights``), cut (``slow_rod``, the filter's reach at a segment's ends, the
     untrusted samples) and decimated (DECIMATION): the measured torques less the payload's."""
     n = len(log.t)
     rows = regressor(model, log).reshape(n, 4, -1)
     target = measured_torques(model, log)
     if log.payload is not None:
         target = target - log.payload[:, None] * payload_torques(model, log).reshape(n, 4)
-    weight = noise_weights(model, log).reshape(n, 4) * _moving(model, log)
+    weight = noise_weights(model, log).reshape(n, 4) * _moving(model, log, slow_rod)
     out_rows, out_targets = [], []
     for start, stop in log.segments:
         index = _kept(log, start, stop)
@@ -309,24 +315,39 @@ def _filtered(model: ExcavatorModel, log: Log) -> tuple[np.ndarray, np.ndarray]:
     return np.vstack(out_rows), np.concatenate(out_targets)
 
 
-def _stacked(model: ExcavatorModel, logs: list[Log]) -> tuple[np.ndarray, np.ndarray]:
+def _stacked(
+    model: ExcavatorModel, logs: list[Log], slow_rod: float
+) -> tuple[np.ndarray, np.ndarray]:
     """The rows of every log (``_filtered``), stacked."""
-    parts = [_filtered(model, log) for log in logs]
+    parts = [_filtered(model, log, slow_rod) for log in logs]
     return np.vstack([w for w, _ in parts]), np.concatenate([y for _, y in parts])
 
 
-def identify(model: ExcavatorModel, logs: list[Log], consistent: bool = False) -> Identification:
+def identify(
+    model: ExcavatorModel,
+    logs: list[Log],
+    consistent: bool = False,
+    slow_rod: float = SLOW_ROD,
+) -> Identification:
     """Weighted least squares (``noise_weights``) of the base parameters on ``logs``, each
     log's known ``payload`` taken out first (a log without one is taken as empty), on the
-    rows of the parallel filter (``_filtered``: EQUATION_SIGMA, SLOW_ROD, DECIMATION). The
+    rows of the parallel filter (``_filtered``: EQUATION_SIGMA, DECIMATION), those where a
+    rod is slower than ``slow_rod`` (m/s) left out: SLOW_ROD for the machine's parameters, 0
+    for a weigher's calibration, which should fit the slow rows of the cycles it will weigh
+    as well as their fast ones. The
     reported residual is in weighted units (N m over the torque's noise scale, m^2). With
     ``consistent``, the values are those of ``consistent_parameters`` (physical links,
     non-negative friction), and the standard errors still the least squares'."""
-    w, y = _stacked(model, logs)
-    fit = _fit(w, y)
+    w, y = _stacked(model, logs, slow_rod)
+    if not len(y):
+        raise ExcavatorError(
+            f"the logs have no usable stretch: a fit needs rods moving faster than {slow_rod:g} "
+            f"m/s for over {8 * EQUATION_SIGMA:g} s within a segment"
+        )
+    fit = replace(_fit(w, y), slow_rod=slow_rod)
     if not consistent:
         return fit
-    values = fit.of(consistent_parameters(model, logs))
+    values = fit.of(consistent_parameters(model, logs, slow_rod=slow_rod))
     residual = float(np.sqrt(np.mean((y - w[:, fit.columns] @ values) ** 2)))
     return replace(fit, values=values, residual=residual)
 
@@ -334,11 +355,6 @@ def identify(model: ExcavatorModel, logs: list[Log], consistent: bool = False) -
 def _fit(w: np.ndarray, y: np.ndarray) -> Identification:
     import scipy.linalg
 
-    if not len(y):
-        raise ExcavatorError(
-            f"the logs have no usable stretch: a fit needs rods moving faster than {SLOW_ROD:g} "
-            f"m/s for over {8 * EQUATION_SIGMA:g} s within a segment"
-        )
     scale = np.linalg.norm(w, axis=0)
     used = scale > ZERO_COLUMN * scale.max()  # a column the logs do not touch at all
     scaled = w[:, used] / scale[used]
@@ -387,7 +403,8 @@ class Weighing(Frozen):
 
 
 WEIGH_ROWS = 10
-"""Fewest moving rows (SLOW_ROD) a carry is weighed on; with fewer, on all its rows."""
+"""Fewest moving rows (the fit's ``slow_rod``) a carry is weighed on; with fewer, on all its
+rows."""
 CARRY_MIN = 5.0
 """Least payload (kg) a cycle must seem to carry for the weigher to look for its carry."""
 CARRY_SHARE = 0.5
@@ -445,7 +462,7 @@ def weigh(model: ExcavatorModel, fitted: Identification, log: Log) -> Weighing:
     gravity = inverse_dynamics(_empty(model), log.q, zero, zero)[:, 1]
     per_kg = inverse_dynamics(load_model(model.params, 1.0), log.q, zero, zero)[:, 1] - gravity
     boom = measured[:, 1] - gravity
-    moving_rows = _moving(model, log)
+    moving_rows = _moving(model, log, fitted.slow_rod)
     masses, errors, quasistatic = [], [], []
     for start, stop in log.segments:
         yp, r = (_smooth(log, x[start:stop]) for x in (y_p, left))

@@ -787,6 +787,13 @@ def _identify(parser: argparse.ArgumentParser) -> None:
         "replaced by the fitted ones",
     )
     parser.add_argument(
+        "--slow-rod",
+        metavar="M/S",
+        type=_number(lambda x: 0 <= x <= 1, "a rod speed in m/s from 0 to 1"),
+        help="leave out the rows where a rod is slower (default: 0.01, where the seals' "
+        "friction is least like the fit's; 0 to calibrate a weigher on its own cycles)",
+    )
+    parser.add_argument(
         "--output",
         metavar="FIT",
         type=Path,

@@ -913,6 +913,7 @@ def _fit_record(fit: Any, seconds: float) -> dict[str, Any]:
         "combinations": fit.combinations.tolist(),
         "residual": fit.residual,
         "rows": fit.rows,
+        "slow_rod": fit.slow_rod,
         "fit_seconds": seconds,
     }
 
@@ -921,6 +922,7 @@ def identify(args: argparse.Namespace, outputs: Outputs) -> Failures:
     import json
     import time
 
+    from excavator.analysis.identification import SLOW_ROD
     from excavator.analysis.identification import identify as fit_logs
     from excavator.analysis.logs import load_log
     from excavator.dynamics.model import load_model
@@ -944,16 +946,21 @@ def identify(args: argparse.Namespace, outputs: Outputs) -> Failures:
                 "--consistent needs cvxpy: pip install 'excavator[identify]'"
             ) from None
     start = time.perf_counter()
-    fit = fit_logs(model, logs, args.consistent)
+    slow_rod = SLOW_ROD if args.slow_rod is None else args.slow_rod
+    fit = fit_logs(model, logs, args.consistent, slow_rod)
     seconds = time.perf_counter() - start
     if args.parameters is not None:
-        _write_fitted(model, logs, args, outputs)
+        _write_fitted(model, logs, args, outputs, slow_rod)
     text = json.dumps(_fit_record(fit, seconds), indent=1) + "\n"
     return _text(outputs, args, text)
 
 
 def _write_fitted(
-    model: ExcavatorModel, logs: list[Any], args: argparse.Namespace, outputs: Outputs
+    model: ExcavatorModel,
+    logs: list[Any],
+    args: argparse.Namespace,
+    outputs: Outputs,
+    slow_rod: float,
 ) -> None:
     """The base parameter file with its links replaced by the consistent fit's, each value
     noting where it came from (the links are not identifiable one by one: the fit file gives
@@ -965,7 +972,8 @@ def _write_fitted(
 
     raw = read_yaml(model.params.path)
     names = ", ".join(path.name for path in args.logs)
-    for link, values in fitted_links(consistent_parameters(model, logs)).items():
+    fitted = consistent_parameters(model, logs, slow_rod=slow_rod)
+    for link, values in fitted_links(fitted).items():
         for key, value in values.items():
             leaf = raw["links"][link][key]
             leaf["value"] = value
@@ -1004,9 +1012,15 @@ def _load_fit(path: Path) -> Any:
         raise ExcavatorError(f"{path}: values must be finite")
     if columns.size and (columns.min() < 0 or columns.max() >= n):
         raise ExcavatorError(f"{path}: a column index outside the {n} parameters")
-    return Identification(
-        names, columns, combinations, values, errors, float(record.get("residual", 0)), 0
-    )
+    slow_rod = record.get("slow_rod", 0.0)
+    if (
+        isinstance(slow_rod, bool)
+        or not isinstance(slow_rod, int | float)
+        or not 0 <= slow_rod <= 1
+    ):
+        raise ExcavatorError(f"{path}: slow_rod must be a rod speed from 0 to 1 m/s")
+    residual = float(record.get("residual", 0))
+    return Identification(names, columns, combinations, values, errors, residual, 0, slow_rod)
 
 
 def weigh(args: argparse.Namespace, outputs: Outputs) -> Failures:
@@ -1111,7 +1125,6 @@ def evaluate(args: argparse.Namespace, outputs: Outputs) -> Failures:
         f"{row['quasistatic_percent']:24.2f}"
         for row in weighing["noise_sweep"]
     ]
-    forces = ", ".join(f"{k} {v:.1f} %" for k, v in fitting["force_rms_percent_of_peak"].items())
     lines += [
         "",
         f"Tooth force, {tip['cycles']} cycles with a known dig profile, smoothed over "
@@ -1120,14 +1133,29 @@ def evaluate(args: argparse.Namespace, outputs: Outputs) -> Failures:
         f"breakout), largest direction error {tip['max_direction_deg']:.1f} deg where the force "
         "exceeds 20 % of breakout",
         "",
-        f"Identification from {fitting['logged_seconds']:.0f} s of the designed excitation "
-        f"(regressor condition {fitting['excitation_condition']:.3g}), fitted in "
-        f"{fitting['fit_seconds']:.2f} s: {fitting['base_parameters']} base parameters, "
-        f"{fitting['well_determined']} of the links' with a standard error under 1 % (largest "
-        f"error {fitting['largest_error_percent']:.1f} %); held-out move's cylinder forces, RMS "
-        f"error of peak: {forces}",
+        *_identification_lines(fitting),
     ]
     return _text(outputs, args, "\n".join(lines) + "\n")
+
+
+def _identification_lines(fitting: dict[str, Any]) -> list[str]:
+    """``evaluate``'s paragraph on the identification record of ``evaluate_identification``."""
+
+    def forces(key: str) -> str:
+        return ", ".join(f"{k} {v:.1f} %" for k, v in fitting[key].items())
+
+    largest = fitting["largest_error_percent"]
+    worst = "" if largest is None else f" (largest error {largest:.1f} %)"
+    return [
+        f"Identification from {fitting['logged_seconds']:.0f} s of the designed excitation "
+        f"(regressor condition {fitting['excitation_condition']:.3g}), least squares in "
+        f"{fitting['fit_seconds']:.2f} s, consistent in {fitting['consistent_fit_seconds']:.2f} "
+        f"s: {fitting['base_parameters']} base parameters, {fitting['well_determined']} of the "
+        f"links' with a standard error under 1 %, {fitting['within_two_percent']} of them within "
+        f"2 % of the truth{worst}; the held-out move's cylinder forces, RMS error of peak: "
+        f"consistent fit {forces('force_rms_percent_of_peak')}; least squares "
+        f"{forces('least_squares_force_rms_percent_of_peak')}",
+    ]
 
 
 HYDRAULIC_STEP = 1e-3
