@@ -501,3 +501,31 @@ def test_evaluate_says_so_when_no_base_parameter_is_well_determined():
     (line,) = _identification_lines(record)
     assert "0 of the links' with a standard error under 1 %, 0 of them within 2 %" in line
     assert "largest error" not in line
+
+
+def test_the_slow_rod_cut_leaves_out_the_rows_about_a_reversal_and_nothing_at_zero(params):
+    """A sine on every joint: the rows left out are those within the filter's reach of a
+    sample where the rod is slower than the cut, which by hand is where |v| = A w |cos| of
+    the rod's speed dips under it; with a cut of 0 nothing is left out, rods at rest
+    included."""
+    t = np.arange(400) * 0.01
+    middle = (params.lower_limits + params.upper_limits) / 2
+    columns = {"t": t, **{f"p{s}{k}": 0 * t for s in "AB" for k in range(1, 5)}}
+    columns.update({f"q{k + 1}": middle[k] + 0.2 * np.sin(2 * np.pi * 0.5 * t) for k in range(4)})
+    columns["q1"] = np.full_like(t, middle[0])  # the swing at rest
+    log = log_of(columns, params)
+    model = excavator.load_model(params, "none")
+    assert ident._moving(model, log, 0.0).all()
+    moving = ident._moving(model, log, 0.01)
+    assert not moving[:, 0].any()
+    from excavator.hydraulics.cylinders import cylinder_lengths
+
+    _, dl_dq = cylinder_lengths(params, log.q)
+    speed = np.abs(dl_dq * log.qd)
+    reach = ident._reach(log)
+    for k in (1, 2, 3):
+        slow = np.flatnonzero(speed[:, k] < 0.01)
+        near = np.zeros(len(t), dtype=bool)
+        for i in slow:
+            near[max(0, i - reach) : i + reach + 1] = True
+        np.testing.assert_array_equal(moving[:, k], ~near)

@@ -279,15 +279,16 @@ def _kept(log: Log, start: int, stop: int) -> np.ndarray:
 
 
 def _moving(model: ExcavatorModel, log: Log, slow_rod: float) -> np.ndarray:
-    """(N, 4) whether each joint's rod is faster than ``slow_rod`` (m/s) throughout the
-    filter's reach of each sample, within its segment."""
+    """(N, 4) whether each joint's rod is at least as fast as ``slow_rod`` (m/s) throughout
+    the filter's reach of each sample, within its segment (with 0, every row: a rod at rest
+    too)."""
     from scipy.ndimage import minimum_filter1d
 
     _, dl_dq = cylinder_lengths(model.params, log.q)
     speed, out = np.abs(dl_dq * log.qd), np.zeros(log.q.shape, dtype=bool)
     for start, stop in log.segments:
         slowest = minimum_filter1d(speed[start:stop], 2 * _reach(log) + 1, axis=0)
-        out[start:stop] = slowest > slow_rod
+        out[start:stop] = slowest >= slow_rod
     return out
 
 
