@@ -529,3 +529,18 @@ def test_the_slow_rod_cut_leaves_out_the_rows_about_a_reversal_and_nothing_at_ze
         for i in slow:
             near[max(0, i - reach) : i + reach + 1] = True
         np.testing.assert_array_equal(moving[:, k], ~near)
+
+
+def test_the_design_objective_takes_poses_beyond_the_limits():
+    """SLSQP evaluates the condition at infeasible points while it searches (seed 15 once
+    failed so, with a log's joint-limit error): far outside the limits the objective is a
+    number, and the constraints are what report the violation."""
+    from excavator.analysis import excitation
+
+    model = excavator.load_model(payload="none")
+    wild = np.zeros((4, 1 + 2 * excitation.HARMONICS))
+    wild[:, 0] = (model.params.lower_limits + model.params.upper_limits) / 2
+    wild[:, 1:] = 3.0  # rad/s of harmonics: far past every joint's range
+    condition = excitation._condition(model, wild, excitation._base_columns(model))
+    assert np.isfinite(condition) and condition >= 1
+    assert excitation._limits(model, wild).min() < 0

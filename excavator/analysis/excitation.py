@@ -75,7 +75,10 @@ _TIMES = np.linspace(0.0, PERIOD, SAMPLES, endpoint=False)
 
 
 def _rows(model: ExcavatorModel, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
-    """The links' columns (4 N, 40) of the regressor at the states (N, 4)."""
+    """The links' columns (4 N, 40) of the regressor at the states (N, 4), the angles
+    clipped into the joint limits: SLSQP evaluates the condition at points outside them
+    too, which its constraints then push back in."""
+    q = np.clip(q, model.params.lower_limits, model.params.upper_limits)
     zeros = np.zeros_like(q)
     t = np.arange(len(q)) * 0.01
     columns = {"t": t, "q": q, "qd": qd, "qdd": qdd, "pA": zeros, "pB": zeros}
