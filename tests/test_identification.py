@@ -420,20 +420,21 @@ def test_the_standard_errors_are_the_spread_over_noise_draws():
     rng = np.random.default_rng(5)
     fits = []
     for _ in range(8):
-        noisy = {
-            **clean,
-            **{
-                s: clean[s] + rng.normal(0, NOISE * FULL_SCALE, clean[s].shape)
-                for s in ("pA", "pB")
-            },
-        }
+        noise = {s: rng.normal(0, NOISE * FULL_SCALE, clean[s].shape) for s in ("pA", "pB")}
+        noisy = {**clean, **{s: clean[s] + noise[s] for s in noise}}
         fits.append(ident.identify(model, [_log_of(model, noisy)]))
+    # each draw's base values in the first draw's basis (the pivots may differ between
+    # draws; the torques they predict on the clean log's states may not)
+    rows = ident.regressor(model, _log_of(model, clean))
     first = fits[0]
-    same = [f for f in fits if list(f.columns) == list(first.columns)]
-    assert len(same) >= 6
-    values = np.array([f.values for f in same])
-    errors = np.mean([f.standard_errors for f in same], axis=0)
-    sure = (errors < 0.05 * np.abs(values.mean(axis=0))) & (
+    values = np.array(
+        [
+            np.linalg.lstsq(rows[:, first.columns], rows[:, f.columns] @ f.values, rcond=None)[0]
+            for f in fits
+        ]
+    )
+    errors = first.standard_errors
+    sure = (errors < 0.05 * np.abs(first.values)) & (
         np.abs(first.combinations[:, 40:]).max(axis=1) == 0
     )
     assert sure.sum() >= 5

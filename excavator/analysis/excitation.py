@@ -7,8 +7,8 @@ coefficients minimise the condition number of the regressor of ``excavator.analy
 identification`` over one period, on the links' base columns of the arm's structure (found
 once at random states), each scaled to unit norm, subject to: the joint limits less a
 MARGIN; each rod's speed under SPEED_SHARE of its valve's rated flow over its area (so the
-pump and valves of the parameter file can follow); and the inverse dynamics' cylinder forces
-within FORCE_SHARE of the relief's.
+pump and valves of the parameter file can follow), and its fastest over SPEED_FLOOR of that;
+and the inverse dynamics' cylinder forces within FORCE_SHARE of the relief's.
 """
 
 from __future__ import annotations
@@ -43,6 +43,11 @@ HARMONICS = 3
 MARGIN = math.radians(3)
 """Kept from each joint limit (rad)."""
 SPEED_SHARE = 0.8
+SPEED_FLOOR = 0.5
+"""Each rod's fastest over a period is at least this share of its SPEED_SHARE cap: the fit
+leaves out rows of rods slower than its SLOW_ROD (``identification``), and a design that
+moves a joint by a few degrees slowly conditions the regressor well yet leaves the fit
+nothing of that joint (seed 30: the boom over 3 degrees at 9 mm/s at most)."""
 FORCE_SHARE = 0.8
 SAMPLES = 200
 """Samples of one period in the design."""
@@ -130,6 +135,7 @@ def _limits(model: ExcavatorModel, coefficients: np.ndarray) -> np.ndarray:
             (q - low).ravel(),
             (high - q).ravel(),
             (rated - np.abs(dl_dq * qd)).ravel(),
+            np.abs(dl_dq * qd).max(axis=0) - SPEED_FLOOR * rated,
             (FORCE_SHARE * push - force).ravel(),
             (force - FORCE_SHARE * pull).ravel(),
         ]
