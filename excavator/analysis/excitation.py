@@ -24,6 +24,7 @@ from excavator.analysis.logs import flat_columns, log_of
 from excavator.analysis.simulation import Reference
 from excavator.dynamics.algorithms import inverse_dynamics
 from excavator.dynamics.model import ExcavatorModel
+from excavator.errors import ExcavatorError
 from excavator.frozen import Frozen
 from excavator.hydraulics.cylinders import cylinder_lengths
 from excavator.hydraulics.forces import areas, relief_force_limits
@@ -49,6 +50,8 @@ leaves out rows of rods slower than its SLOW_ROD (``identification``), and a des
 moves a joint by a few degrees slowly conditions the regressor well yet leaves the fit
 nothing of that joint (seed 30: the boom over 3 degrees at 9 mm/s at most)."""
 FORCE_SHARE = 0.8
+ATTEMPTS = 4
+"""Random starts ``design_excitation`` tries before it gives up."""
 SAMPLES = 200
 """Samples of one period in the design."""
 
@@ -153,43 +156,48 @@ def _rated_flow(model: ExcavatorModel) -> np.ndarray:
 
 def design_excitation(model: ExcavatorModel, seed: int = 0, iterations: int = 60) -> Excitation:
     """The exciting trajectory (module docstring), improved by SLSQP from a small random
-    start about the middle of the joint limits."""
+    start about the middle of the joint limits; from up to ATTEMPTS starts of the seed's
+    random stream, the first whose result keeps every limit (SLSQP cannot always climb
+    from a slow start to SPEED_FLOOR: seed 5's first start did not)."""
     rng = np.random.default_rng(seed)
     params = model.params
-    middle = (params.lower_limits + params.upper_limits) / 2
-    start = np.zeros((4, 1 + 2 * HARMONICS))
-    start[:, 0] = middle
-    start[:, 1:] = rng.normal(0.0, 0.05, (4, 2 * HARMONICS))
-    flat = start.ravel()
-
     base = _base_columns(model)
+    for _ in range(ATTEMPTS):
+        start = np.zeros((4, 1 + 2 * HARMONICS))
+        start[:, 0] = (params.lower_limits + params.upper_limits) / 2
+        start[:, 1:] = rng.normal(0.0, 0.05, (4, 2 * HARMONICS))
 
-    def objective(x: np.ndarray) -> float:
-        return math.log10(_condition(model, x.reshape(start.shape), base))
+        def objective(x: np.ndarray, shape: tuple[int, ...] = start.shape) -> float:
+            return math.log10(_condition(model, x.reshape(shape), base))
 
-    result = scipy.optimize.minimize(
-        objective,
-        flat,
-        method="SLSQP",
-        constraints=[{"type": "ineq", "fun": lambda x: _limits(model, x.reshape(start.shape))}],
-        options={"maxiter": iterations},
+        result = scipy.optimize.minimize(
+            objective,
+            start.ravel(),
+            method="SLSQP",
+            constraints=[{"type": "ineq", "fun": lambda x: _limits(model, x.reshape(4, -1))}],
+            options={"maxiter": iterations},
+        )
+        coefficients = _feasible(model, result.x.reshape(start.shape))
+        if coefficients is not None:
+            return Excitation(
+                coefficients, _condition(model, coefficients, base), _condition(model, start, base)
+            )
+    raise ExcavatorError(
+        f"no exciting trajectory within the limits from {ATTEMPTS} starts of seed {seed}: "
+        "try another --seed"
     )
-    coefficients = _feasible(model, result.x.reshape(start.shape), start)
-    return Excitation(
-        coefficients, _condition(model, coefficients, base), _condition(model, start, base)
-    )
 
 
-def _feasible(model: ExcavatorModel, best: np.ndarray, start: np.ndarray) -> np.ndarray:
+def _feasible(model: ExcavatorModel, best: np.ndarray) -> np.ndarray | None:
     """``best``, or its harmonics shrunk about q0 by the least of 0.1 %, 0.2 %, ... 51.2 % that
-    brings it within every limit (SLSQP may stop a hair outside: by 2.6e-6 on seed 3), or the
-    ``start``."""
+    brings it within every limit (SLSQP may stop a hair outside: by 2.6e-6 on seed 3), or
+    None."""
     for shrink in (1.0, *(1 - 1e-3 * 2.0 ** np.arange(10))):
         candidate = best.copy()
         candidate[:, 1:] *= shrink
         if (_limits(model, candidate) >= 0).all():
             return candidate
-    return start
+    return None
 
 
 def excitation_reference(coefficients: np.ndarray, dt: float, periods: float = 1.0) -> Reference:
