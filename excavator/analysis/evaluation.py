@@ -248,6 +248,7 @@ def evaluate_identification(
     held = _log_of(
         model, synthetic_log(real, [50.0], seed + 7, 0.0, quantise=False, exact_rates=True)
     )
+    consistent_errors, least_squares_errors = _held_out_errors(model, held, physical, fitted)
     return {
         "logged_seconds": float(sum(cal.t[b - 1] - cal.t[a] for a, b in cal.segments)),
         "excitation_condition": design.condition,
@@ -257,20 +258,28 @@ def evaluate_identification(
         "well_determined": int(sure.sum()),
         "within_two_percent": int((relative < 0.02).sum()),
         "largest_error_percent": float(100 * relative.max()) if relative.size else None,
-        "force_rms_percent_of_peak": _held_out_errors(model, physical, held),
-        "least_squares_force_rms_percent_of_peak": _held_out_errors(model, fitted, held),
+        "force_rms_percent_of_peak": consistent_errors,
+        "least_squares_force_rms_percent_of_peak": least_squares_errors,
     }
 
 
-def _held_out_errors(model: ExcavatorModel, fitted: Identification, held: Log) -> dict[str, float]:
-    """RMS error (% of each cylinder's peak) of the cylinder forces ``fitted`` predicts on
-    the noise-free, exact-rate log ``held`` of 50 kg against its pressures' (the geometry is
-    the file's: exact)."""
+def _held_out_errors(
+    model: ExcavatorModel, held: Log, *fits: Identification
+) -> list[dict[str, float]]:
+    """For each of ``fits``, the RMS error (% of each cylinder's peak) of the cylinder forces
+    it predicts on the noise-free, exact-rate log ``held`` of 50 kg against its pressures'
+    (the geometry is the file's: exact)."""
     from excavator.analysis.identification import measured_torques, payload_torques, regressor
     from excavator.hydraulics.cylinders import cylinder_lengths
 
-    predicted = fitted.torques(regressor(model, held)) + 50.0 * payload_torques(model, held)
+    rows, payload = regressor(model, held), 50.0 * payload_torques(model, held)
     _, dl_dq = cylinder_lengths(model.params, held.q)
-    forces, true = predicted.reshape(-1, 4) / dl_dq, measured_torques(model, held) / dl_dq
-    rms = np.sqrt(np.mean((forces - true) ** 2, axis=0)) / np.abs(true).max(axis=0)
-    return dict(zip(("swing", "boom", "stick", "bucket"), (100 * rms).tolist(), strict=True))
+    true = measured_torques(model, held) / dl_dq
+    out = []
+    for fit in fits:
+        forces = (fit.torques(rows) + payload).reshape(-1, 4) / dl_dq
+        rms = np.sqrt(np.mean((forces - true) ** 2, axis=0)) / np.abs(true).max(axis=0)
+        out.append(
+            dict(zip(("swing", "boom", "stick", "bucket"), (100 * rms).tolist(), strict=True))
+        )
+    return out

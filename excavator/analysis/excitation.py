@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.optimize
 
-from excavator.analysis.identification import RANK_TOLERANCE, ZERO_COLUMN, regressor
+from excavator.analysis.identification import pivoted_columns, regressor
 from excavator.analysis.logs import flat_columns, log_of
 from excavator.analysis.simulation import Reference
 from excavator.dynamics.algorithms import inverse_dynamics
@@ -98,17 +98,13 @@ def _base_columns(model: ExcavatorModel) -> np.ndarray:
     regressor at 200 random states within the joint limits (Gautier's numerical base
     parameters, as ``identification`` finds them, but of the arm's structure rather than of
     one motion)."""
-    import scipy.linalg
-
     rng = np.random.default_rng(0)
     low, high = model.params.lower_limits, model.params.upper_limits
     q = rng.uniform(low, high, (SAMPLES, 4))
-    rows = _rows(model, q, rng.normal(size=q.shape), rng.normal(size=q.shape))
-    norms = np.linalg.norm(rows, axis=0)
-    used = np.flatnonzero(norms > ZERO_COLUMN * norms.max())
-    _, r, pivots = scipy.linalg.qr(rows[:, used] / norms[used], mode="economic", pivoting=True)
-    diagonal = np.abs(np.diag(r))
-    return np.sort(used[pivots[: int((diagonal > RANK_TOLERANCE * diagonal[0]).sum())]])
+    order, _, rank = pivoted_columns(
+        _rows(model, q, rng.normal(size=q.shape), rng.normal(size=q.shape))
+    )
+    return np.sort(order[:rank])
 
 
 def _condition(model: ExcavatorModel, coefficients: np.ndarray, base: np.ndarray) -> float:
@@ -162,22 +158,24 @@ def design_excitation(model: ExcavatorModel, seed: int = 0, iterations: int = 60
     rng = np.random.default_rng(seed)
     params = model.params
     base = _base_columns(model)
+    shape = (4, 1 + 2 * HARMONICS)
+
+    def objective(x: np.ndarray) -> float:
+        return math.log10(_condition(model, x.reshape(shape), base))
+
+    limits = {"type": "ineq", "fun": lambda x: _limits(model, x.reshape(shape))}
     for _ in range(ATTEMPTS):
-        start = np.zeros((4, 1 + 2 * HARMONICS))
+        start = np.zeros(shape)
         start[:, 0] = (params.lower_limits + params.upper_limits) / 2
         start[:, 1:] = rng.normal(0.0, 0.05, (4, 2 * HARMONICS))
-
-        def objective(x: np.ndarray, shape: tuple[int, ...] = start.shape) -> float:
-            return math.log10(_condition(model, x.reshape(shape), base))
-
         result = scipy.optimize.minimize(
             objective,
             start.ravel(),
             method="SLSQP",
-            constraints=[{"type": "ineq", "fun": lambda x: _limits(model, x.reshape(4, -1))}],
+            constraints=[limits],
             options={"maxiter": iterations},
         )
-        coefficients = _feasible(model, result.x.reshape(start.shape))
+        coefficients = _feasible(model, result.x.reshape(shape))
         if coefficients is not None:
             return Excitation(
                 coefficients, _condition(model, coefficients, base), _condition(model, start, base)

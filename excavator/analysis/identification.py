@@ -42,6 +42,7 @@ __all__ = [
     "identify",
     "measured_torques",
     "payload_torques",
+    "pivoted_columns",
     "pseudo_inertia",
     "regressor",
     "tip_forces",
@@ -211,9 +212,15 @@ def consistent_parameters(
     non-negative, a semidefinite program (cvxpy, Clarabel). Parameters the logs do not touch
     keep the parameter file's values; what they leave free otherwise is drawn, by
     ``prior_weight``, towards them. Needs the extra ``[identify]``."""
+    return _consistent(model, *_stacked(model, logs, slow_rod), prior_weight)
+
+
+def _consistent(
+    model: ExcavatorModel, w: np.ndarray, y: np.ndarray, prior_weight: float = 1e-4
+) -> np.ndarray:
+    """``consistent_parameters`` of the stacked rows ``w`` and targets ``y``."""
     import cvxpy as cp
 
-    w, y = _stacked(model, logs, slow_rod)
     _, r = np.linalg.qr(np.column_stack([w, y]))  # the same least squares, 53 rows
     r = r / np.abs(r[:, -1]).max()
     norms = np.linalg.norm(r[:, :-1], axis=0)
@@ -348,24 +355,33 @@ def identify(
     fit = replace(_fit(w, y), slow_rod=slow_rod)
     if not consistent:
         return fit
-    values = fit.of(consistent_parameters(model, logs, slow_rod=slow_rod))
+    values = fit.of(_consistent(model, w, y))
     residual = float(np.sqrt(np.mean((y - w[:, fit.columns] @ values) ** 2)))
     return replace(fit, values=values, residual=residual)
+
+
+def pivoted_columns(w: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
+    """QR with column pivoting of ``w``'s columns scaled to unit norm, those it does not
+    touch at all (ZERO_COLUMN) left out: the columns in pivot order (indices into ``w``),
+    R, and the rank, the first ``rank`` of them independent (RANK_TOLERANCE), each of the
+    others a combination of those (Gautier's numerical base parameters)."""
+    import scipy.linalg
+
+    scale = np.linalg.norm(w, axis=0)
+    used = np.flatnonzero(scale > ZERO_COLUMN * scale.max())
+    _, r, pivots = scipy.linalg.qr(w[:, used] / scale[used], mode="economic", pivoting=True)
+    diagonal = np.abs(np.diag(r))
+    return used[pivots], r, int((diagonal > RANK_TOLERANCE * diagonal[0]).sum())
 
 
 def _fit(w: np.ndarray, y: np.ndarray) -> Identification:
     import scipy.linalg
 
     scale = np.linalg.norm(w, axis=0)
-    used = scale > ZERO_COLUMN * scale.max()  # a column the logs do not touch at all
-    scaled = w[:, used] / scale[used]
-    _, r, pivots = scipy.linalg.qr(scaled, mode="economic", pivoting=True)
-    diagonal = np.abs(np.diag(r))
-    rank = int((diagonal > RANK_TOLERANCE * diagonal[0]).sum())
+    order, r, rank = pivoted_columns(w)
     if rank == 0 or len(y) <= rank:
         raise ExcavatorError("the logs do not excite the arm: no parameter is identifiable")
-    index = np.flatnonzero(used)
-    independent, dependent = index[pivots[:rank]], index[pivots[rank:]]
+    independent, dependent = order[:rank], order[rank:]
     # scaled dependent columns = scaled independent ones @ K
     k = scipy.linalg.solve_triangular(r[:rank, :rank], r[:rank, rank:])
     combinations = np.zeros((rank, w.shape[1]))
