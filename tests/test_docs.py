@@ -3,9 +3,9 @@ its output compared, and the site builds with warnings as errors."""
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -65,7 +65,9 @@ def test_console_example(page, command, expected):
 
 
 def test_the_site_builds_with_warnings_as_errors(tmp_path):
-    if shutil.which("mkdocs") is None and not os.environ.get("CI"):
+    # the interpreter that runs the tests must have it: a mkdocs elsewhere on PATH (pipx, a
+    # pyenv shim) is not the one ``sys.executable -m mkdocs`` runs
+    if importlib.util.find_spec("mkdocs") is None and not os.environ.get("CI"):
         pytest.skip("mkdocs is not installed (the docs extra)")
     result = subprocess.run(
         [sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(tmp_path / "site")],
