@@ -13,6 +13,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import textwrap
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
@@ -396,6 +397,7 @@ def benchmark(
         lambda: [_simulate_command_row(model, repeats)],
         lambda: _engine_rows(model, repeats, envs),
         lambda: _hydraulic_rows(model, repeats),
+        lambda: _estimate_rows(pipeline_samples, grid),
     ]
     shown: Iterable[Callable[[], list[Row]]] = stages
     if progress is not None:
@@ -403,8 +405,37 @@ def benchmark(
     return [row for stage in shown for row in stage()]
 
 
-def format_rows(rows: list[Row], markdown: bool = False) -> str:
-    """The measurements as a table: per-item cost and ratio to the same run's baseline."""
+def _estimate_rows(samples: int, grid: int) -> list[Row]:
+    """What ``forces`` and ``envelope`` estimate before they run (``costs``), against their
+    runs' measured time, outputs counted and not written: once each, as a user's run is."""
+    from excavator.cli.costs import estimate, pilot
+    from excavator.cli.main import parse
+
+    rows = []
+    for argv, count in (
+        (["forces", "--samples", str(samples), "--format", "csv"], samples),
+        (["envelope", "--grid", str(grid)], grid**3),
+    ):
+        command, args = parse(argv)
+        found = estimate(command, args, always=True)
+        assert found is not None
+        measured, _ = pilot(command, args, found.size.value)
+        rows.append(
+            Row(
+                "estimate",
+                f"excavator {' '.join(argv)}: the estimate before it runs (baseline: the run)",
+                count,
+                found.time(),
+                measured,
+                found.time() / measured,
+            )
+        )
+    return rows
+
+
+def format_rows(rows: list[Row], markdown: bool = False, width: int = 100) -> str:
+    """The measurements as a table: per-item cost and ratio to the same run's baseline; the
+    ``what`` column wraps so that the table fits ``width`` characters."""
     header = ["section", "what", "items", "median [s]", "per item [us]", "x baseline"]
     body = [
         [
@@ -421,16 +452,18 @@ def format_rows(rows: list[Row], markdown: bool = False) -> str:
         lines = ["| " + " | ".join(header) + " |", "|---|---|---:|---:|---:|---:|"]
         return "\n".join(lines + ["| " + " | ".join(r) + " |" for r in body]) + "\n"
     widths = [max(len(row[i]) for row in [header, *body]) for i in range(len(header))]
-    return (
-        "\n".join(
-            "  ".join(
-                c.ljust(w) if i < 2 else c.rjust(w)
-                for i, (c, w) in enumerate(zip(row, widths, strict=True))
+    widths[1] = max(20, min(widths[1], width - sum(widths) + widths[1] - 2 * (len(widths) - 1)))
+    lines = []
+    for row in [header, *body]:
+        for k, part in enumerate(textwrap.wrap(row[1], widths[1]) or [""]):
+            cells = [row[0], part, *row[2:]] if k == 0 else ["", part] + [""] * 4
+            lines.append(
+                "  ".join(
+                    c.ljust(w) if i < 2 else c.rjust(w)
+                    for i, (c, w) in enumerate(zip(cells, widths, strict=True))
+                ).rstrip()
             )
-            for row in [header, *body]
-        )
-        + "\n"
-    )
+    return "\n".join(lines) + "\n"
 
 
 def baselines_note(rows: list[Row]) -> str:
@@ -440,8 +473,9 @@ def baselines_note(rows: list[Row]) -> str:
         "Python loop of pin.rnea over the same states; envelope, pin.rneaInParallel alone on "
         "its static states; start-up, python -c 'import pinocchio'; engine, 4 pin.aba + 1 "
         "pin.rnea per step from Python, on the same states; compile, loading the cached "
-        "library; hydraulic, the force-driven move on the compiled engine. A hydraulic row's "
-        "simulated seconds per wall second are 1e-3 / (per item [s]).\n"
+        "library; hydraulic, the force-driven move on the compiled engine; estimate, the run "
+        "it estimates. A hydraulic row's simulated seconds per wall second are 1e-3 / (per "
+        "item [s]).\n"
         "Medians of the repeats; x baseline is the median of the paired ratios. "
         f"numpy {np.__version__}, pinocchio {pin.__version__}.\n"
     )

@@ -14,9 +14,8 @@ from excavator.cli.registry import Command, Failures
 from excavator.errors import ExcavatorError
 
 if TYPE_CHECKING:
+    from excavator.cli.costs import Size
     from excavator.io.output import Outputs
-
-    pass
 
 
 HYDRAULIC_STEP = 1e-3
@@ -105,6 +104,25 @@ def _cycle_arguments(parser: argparse.ArgumentParser) -> None:
     options.output(parser)
 
 
+def _cycle_size(args: argparse.Namespace) -> Size:
+    """--dt: the cycle's samples; a hydraulic cycle steps at HYDRAULIC_STEP at most."""
+    from excavator.analysis.cycle import CycleSpec
+    from excavator.cli.costs import Size
+
+    period = sum(CycleSpec().durations)
+    return Size(
+        "--dt",
+        "dt",
+        args.dt,
+        "samples",
+        lambda dt: period / dt,
+        (period / 10, period / 1010),
+        period / 1e-3,
+        integer=False,
+        less=False,
+    )
+
+
 def cycle(args: argparse.Namespace, outputs: Outputs) -> Failures:
     from excavator.analysis.cycle import CycleSpec, dig_cycle
     from excavator.analysis.feasibility import feasibility
@@ -169,6 +187,7 @@ CYCLE = Command(
         "excavator cycle --actuation hydraulic --plot cycle.png",
     ),
     machine=False,
+    size=_cycle_size,
 )
 
 COMMANDS = (CYCLE,)

@@ -14,9 +14,8 @@ from excavator.cli.registry import Command, Failures
 from excavator.errors import ExcavatorError
 
 if TYPE_CHECKING:
+    from excavator.cli.costs import Size
     from excavator.io.output import Outputs
-
-    pass
 
 
 def _digging_forces_arguments(parser: argparse.ArgumentParser) -> None:
@@ -40,6 +39,22 @@ def digging_forces(args: argparse.Namespace, outputs: Outputs) -> Failures:
     params = load_parameters(args.params)
     forces = digging_forces(params, args.samples)
     return write_text(outputs, args, digging_report(params, forces, args.format))
+
+
+def _digging_forces_size(args: argparse.Namespace) -> Size:
+    from excavator.cli.costs import Size
+
+    return Size("--samples", "samples", args.samples, "samples", float, (11, 2011), 20_000)
+
+
+def _envelope_size(args: argparse.Namespace) -> Size:
+    from excavator.cli.costs import Size
+
+    return Size("--grid", "grid", args.grid, "poses", _cube, (10, 60), 200**3)
+
+
+def _cube(grid: float) -> float:
+    return grid**3
 
 
 def _envelope_arguments(parser: argparse.ArgumentParser) -> None:
@@ -181,6 +196,7 @@ DIGGING_FORCES = Command(
         "excavator digging-forces --format json",
     ),
     machine=False,
+    size=_digging_forces_size,
 )
 
 ENVELOPE = Command(
@@ -193,6 +209,7 @@ ENVELOPE = Command(
         "excavator envelope --plot envelope.png",
     ),
     machine=True,
+    size=_envelope_size,
 )
 
 LIFT_CHART = Command(

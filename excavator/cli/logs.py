@@ -13,9 +13,8 @@ from excavator.cli.registry import Command, Failures
 from excavator.errors import ExcavatorError
 
 if TYPE_CHECKING:
+    from excavator.cli.costs import Size
     from excavator.io.output import Outputs
-
-    pass
 
 
 _fraction = options.number(lambda x: 0 <= x <= 0.1, "a fraction of full scale from 0 to 0.1")
@@ -71,6 +70,24 @@ def _synth_log_arguments(parser: argparse.ArgumentParser) -> None:
         "excavator excite writes), instead of the move",
     )
     options.output(parser)
+
+
+def _synth_log_size(args: argparse.Namespace) -> Size:
+    """--payloads: one hydraulic cycle each."""
+    from excavator.cli.costs import Size
+
+    payloads = args.payloads
+    return Size(
+        "--payloads",
+        "payloads",
+        len(payloads),
+        "cycles",
+        float,
+        (1, 2),
+        10,
+        setting=lambda n: payloads[: int(n)],
+        advice="use fewer --payloads",
+    )
 
 
 def synth_log(args: argparse.Namespace, outputs: Outputs) -> Failures:
@@ -311,6 +328,20 @@ def _evaluate_arguments(parser: argparse.ArgumentParser) -> None:
     options.output(parser)
 
 
+EVALUATION_RATE = (45.0, 0.1)
+"""s, s per cycle: ``evaluate``'s fixed cost (the identification and tooth-force stages,
+compiling included) and its weighing's per test cycle, measured on the 2-core machine of
+docs/reference/performance.md on 2026-12-21."""
+
+
+def _evaluate_size(args: argparse.Namespace) -> Size:
+    from excavator.cli.costs import Size
+
+    return Size(
+        "--cycles", "cycles", args.cycles, "test cycles", float, (1, 2), 0, rate=EVALUATION_RATE
+    )
+
+
 def evaluate(args: argparse.Namespace, outputs: Outputs) -> Failures:
     need_engine("evaluate (synthetic logs from the hydraulic simulation)")
     from excavator.cli.progress import progress
@@ -351,6 +382,7 @@ SYNTH_LOG = Command(
         "excavator synth-log --payloads 0,86.78 --noise 0.005 --output log.csv",
     ),
     machine=False,
+    size=_synth_log_size,
 )
 
 EXCITE = Command(
@@ -408,6 +440,7 @@ EVALUATE = Command(
         "excavator evaluate --cycles 50 --plot weighing.png",
     ),
     machine=False,
+    size=_evaluate_size,
 )
 
 COMMANDS = (

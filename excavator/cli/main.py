@@ -32,12 +32,13 @@ from excavator.cli.options import (
     memory_budget,
     nearest,
     needs_extra,
+    time_budget,
 )
 
 if TYPE_CHECKING:
     from excavator.cli.registry import Command
 
-__all__ = ["main"]
+__all__ = ["main", "parse"]
 
 EXIT_BAD_INPUT = 2
 
@@ -90,6 +91,13 @@ def _parser(
         help="refuse runs that would need more memory, such as 512M or 4G "
         "(default: EXCAVATOR_MEMORY_BUDGET, else 2G)",
     )
+    budget.add_argument(
+        "--time-budget",
+        metavar="DURATION",
+        type=time_budget,
+        help="refuse runs estimated to take longer, such as 90s, 25m, 4h or none "
+        "(default: EXCAVATOR_TIME_BUDGET, else 1h)",
+    )
     from excavator.cli.registry import commands
 
     for name, command in (known or commands()).items():
@@ -107,6 +115,15 @@ def _parser(
             )
         )
     return parser
+
+
+def parse(argv: Sequence[str]) -> tuple[Command, argparse.Namespace]:
+    """The command and the parsed options of ``excavator ARGV...``, not run."""
+    from excavator.cli.registry import commands
+
+    known = commands()
+    args = _parser(argv[0], known).parse_args(argv)
+    return known[args.command], args
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -197,11 +214,14 @@ def _run(argv: Sequence[str] | None) -> int:
     args, extra = parser.parse_known_args(argv)
     if extra:
         raise UsageError(_unrecognised(parser, args.command, extra))
-    from excavator.budget import set_budget
+    from excavator.budget import set_budget, set_time_budget
+    from excavator.cli.costs import check
     from excavator.io.output import Outputs
 
     set_budget(args.memory_budget)
+    set_time_budget(args.time_budget)
     try:
+        check(known[args.command], args)
         outputs = Outputs(f"excavator {args.command}", quiet=args.quiet)
         with warnings.catch_warnings(), outputs:
             # NumPy's overflow warnings would add lines: results are checked to be finite.
@@ -209,6 +229,7 @@ def _run(argv: Sequence[str] | None) -> int:
             failures = known[args.command].run(args, outputs)
     finally:
         set_budget(None)
+        set_time_budget(None)
     for line in failures:
         print(f"excavator {args.command}: {line}", file=sys.stderr)
     return EXIT_INFEASIBLE if failures else 0

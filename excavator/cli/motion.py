@@ -4,6 +4,7 @@ cylinder forces or hydraulics (``simulate``) and the hydraulic energy ledger (``
 from __future__ import annotations
 
 import argparse
+from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -24,6 +25,7 @@ if TYPE_CHECKING:
     from collections.abc import Iterator
 
     from excavator.analysis.simulation import Reference, Simulation
+    from excavator.cli.costs import Size
     from excavator.dynamics.model import ExcavatorModel
     from excavator.io.output import Outputs
     from excavator.machine.parameters import Parameters
@@ -292,6 +294,53 @@ def forces(args: argparse.Namespace, outputs: Outputs) -> Failures:
     return [f"infeasible: {v.describe()}" for v in totals.violations] if args.strict else []
 
 
+def _forces_size(args: argparse.Namespace) -> Size:
+    """--samples of the move; a trajectory's rows, measured by pilots on the move."""
+    from excavator.cli.costs import Size
+
+    if args.trajectory is None:
+        return Size("--samples", "samples", args.samples, "samples", float, (11, 2011), 20_000)
+    return Size(
+        "--trajectory",
+        "samples",
+        _rows(args.trajectory),
+        "samples",
+        float,
+        (11, 2011),
+        20_000,
+        pilot_args={"trajectory": None, "duration": 3.0},
+        advice="use a shorter --trajectory file",
+    )
+
+
+def _rows(path: Path) -> int:
+    """The lines of a file, read in blocks (0 where it cannot be read: its own error comes
+    when it is loaded)."""
+    try:
+        with path.open("rb") as file:
+            return sum(block.count(b"\n") for block in iter(lambda: file.read(1 << 20), b""))
+    except OSError:
+        return 0
+
+
+def _simulate_size(args: argparse.Namespace) -> Size | None:
+    """--duration in steps of --dt, or --batch in runs of its steps; a trajectory's own."""
+    from excavator.cli.costs import Size
+
+    if getattr(args, "trajectory", None) is not None or getattr(args, "spool", None) is not None:
+        return None  # as long as the user's file: bounded by the memory budget as it is read
+    steps = partial(_steps, args.dt)
+    if getattr(args, "batch", None) is not None:
+        each = steps(args.duration)
+        return Size("--batch", "batch", args.batch, "env-steps", lambda n: n * each, (2, 12), 6e5)
+    pilot = (10 * args.dt, 1010 * args.dt)
+    return Size("--duration", "duration", args.duration, "steps", steps, pilot, 20_000, False)
+
+
+def _steps(dt: float, duration: float) -> float:
+    return duration / dt
+
+
 def _simulate_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--actuation",
@@ -369,7 +418,6 @@ def _simulate_arguments(parser: argparse.ArgumentParser) -> None:
 
 def simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
     import time
-    from functools import partial
 
     import numpy as np
 
@@ -486,6 +534,7 @@ FORCES = Command(
         "excavator forces --payload none --linkage-masses --strict",
     ),
     machine=True,
+    size=_forces_size,
 )
 
 SIMULATE = Command(
@@ -499,6 +548,7 @@ SIMULATE = Command(
         "excavator simulate --batch 20 --format json",
     ),
     machine=True,
+    size=_simulate_size,
 )
 
 ENERGY = Command(
@@ -511,6 +561,7 @@ ENERGY = Command(
         "excavator energy --format json",
     ),
     machine=True,
+    size=_simulate_size,
 )
 
 COMMANDS = (

@@ -92,6 +92,16 @@ def whole(minimum: int, maximum: int = MAX_COUNT) -> Callable[[str], int]:
     return parse
 
 
+def time_budget(text: str) -> float:
+    from excavator.budget import parse_duration
+    from excavator.errors import ExcavatorError
+
+    try:
+        return parse_duration(text)
+    except ExcavatorError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
+
+
 def memory_budget(text: str) -> int:
     from excavator.budget import parse_size
     from excavator.errors import ExcavatorError

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
+    from excavator.cli.costs import Size
     from excavator.io.output import Outputs
 
 __all__ = ["Command", "Failures", "commands"]
@@ -25,7 +26,8 @@ class Command:
     ``arguments`` adds its own options to its parser; ``run`` takes the parsed options and the
     run's outputs and returns its ``--strict`` failures; the first of ``examples`` is run by
     the tests, so it runs in seconds; ``machine`` gives it the machine options (``--params``,
-    ``--payload``, ``--payload-mass``, ``--soil-density``).
+    ``--payload``, ``--payload-mass``, ``--soil-density``); ``size`` is the knob of its
+    parsed options' size, whose bytes and time are checked before it runs (``costs``).
     """
 
     name: str
@@ -34,6 +36,7 @@ class Command:
     run: Callable[[argparse.Namespace, Outputs], Failures]
     examples: tuple[str, ...]
     machine: bool = False
+    size: Callable[[argparse.Namespace], Size | None] | None = None
 
     def epilog(self) -> str:
         """The examples section that ends the command's help."""

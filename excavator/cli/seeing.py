@@ -12,6 +12,7 @@ from excavator.cli.registry import Command, Failures
 from excavator.errors import ExcavatorError
 
 if TYPE_CHECKING:
+    from excavator.cli.costs import Size
     from excavator.dynamics.model import ExcavatorModel
     from excavator.io.output import Outputs
 
@@ -85,6 +86,15 @@ def _play_arguments(parser: argparse.ArgumentParser) -> None:
         type=Path,
         help="write a self-contained page (no server, no network) instead",
     )
+
+
+def _play_size(args: argparse.Namespace) -> Size | None:
+    """--samples of a page; a live viewer writes nothing and runs until stopped."""
+    from excavator.cli.costs import Size
+
+    if args.html is None:
+        return None
+    return Size("--samples", "samples", args.samples, "frames", float, (11, 211), 5000)
 
 
 def play(args: argparse.Namespace, outputs: Outputs) -> Failures:
@@ -204,6 +214,7 @@ PLAY = Command(
         "excavator play --cycle --open",
     ),
     machine=False,
+    size=_play_size,
 )
 
 PLOT = Command(

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from typing import TYPE_CHECKING
 
 from excavator.cli import options
@@ -78,11 +79,11 @@ def bench(args: argparse.Namespace, outputs: Outputs) -> Failures:
         args.grid,
         progress(args, "stages"),
     )
-    return write_text(
-        outputs,
-        args,
-        format_rows(rows, markdown=args.format == "markdown") + "\n" + baselines_note(rows),
-    )
+    from excavator.io.layout import terminal_width
+
+    width = terminal_width(None, sys.stdout if args.output is None else None)
+    table = format_rows(rows, markdown=args.format == "markdown", width=width)
+    return write_text(outputs, args, table + "\n" + baselines_note(rows))
 
 
 def _completion_arguments(parser: argparse.ArgumentParser) -> None:

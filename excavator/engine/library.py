@@ -12,6 +12,7 @@ compiler on the PATH, leaves the functions uncompiled, with one line on stderr s
 from __future__ import annotations
 
 import contextlib
+import fcntl
 import hashlib
 import io
 import os
@@ -25,7 +26,7 @@ from typing import Any
 
 import casadi as ca
 
-from excavator.cache import cache_folder
+from excavator.cache import cache_folder, fall_back
 
 __all__ = [
     "NO_COMPILER",
@@ -86,7 +87,6 @@ def _intact(library: Path) -> bool:
 
 def _compile(functions: dict[str, Any], library: Path, compiler: str, flags: Sequence[str]) -> None:
     """Generate the functions' C and compile it into ``library``, atomically."""
-    library.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(dir=library.parent) as folder:
         generator = ca.CodeGenerator("engine.c", {"with_header": False})
         for function in functions.values():
@@ -119,10 +119,26 @@ def compiled_functions(
     key = library_key(key.encode(), " ".join(flags).encode())
     library = (cache or cache_folder()) / f"{library_name}-{key}.so"
     if not _intact(library):
-        with quiet_stderr():  # casadi may warn as it builds and generates
-            functions = build()
-            _compile(functions, library, compiler, flags)
+        try:
+            _locked_compile(build, library, compiler, flags)
+        except OSError as error:  # a read-only or full cache: this run's private one
+            library = fall_back(library.parent, error) / library.name
+            _locked_compile(build, library, compiler, flags)
     return {f: ca.external(f, str(library)) for f in names}, library
+
+
+def _locked_compile(
+    build: Callable[[], dict[str, Any]], library: Path, compiler: str, flags: Sequence[str]
+) -> None:
+    """Compile ``library`` unless another process has while this one waited for the lock
+    beside it: processes started together compile it once, and none reads it half made."""
+    library.parent.mkdir(parents=True, exist_ok=True)
+    with open(library.with_name(library.name + ".lock"), "a") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if _intact(library):
+            return
+        with quiet_stderr():  # casadi may warn as it builds and generates
+            _compile(build(), library, compiler, flags)
 
 
 def quiet_stderr() -> contextlib.AbstractContextManager[object]:

@@ -4,20 +4,28 @@ A run's outputs (stdout, ``--output FILE``, side files such as ``--plot`` and ``
 opened through one ``Outputs`` and committed together when the run succeeds, or discarded
 together when it fails, is interrupted or is stopped by a signal:
 
-- a regular file (or a new one) is written to a temporary file in its folder, then renamed
-  over it: atomic, and the file keeps an existing file's permission bits;
+- a regular file (or a new one) is written to a partial file in its folder,
+  ``.NAME.excavator-partial.PID.RANDOM``, then renamed over it: atomic, and the file keeps an
+  existing file's permission bits. A run killed by SIGKILL (or a power cut) can leave that
+  partial and nothing else; the next run that writes NAME removes the partials whose process
+  is gone, never a live run's;
 - a symlink is followed, and its target is written as above;
 - a device, FIFO or socket cannot be replaced atomically: the output is spooled and then
   written straight into it (``/dev/full`` then fails with "No space left on device");
-- stdout is spooled too, so that a failed run prints nothing.
+- stdout is spooled too, so that a failed run prints nothing;
+- the spool keeps 8 MiB in memory, then goes to a file in the temporary folder
+  (``tempfile.gettempdir()``), so that a large run to stdout or a device needs room there:
+  ``landing`` says where each output's bytes land, for the disk check before a run.
 
 Every error names the user's path, never a temporary one.
 """
 
 from __future__ import annotations
 
+import contextlib
 import io
 import os
+import re
 import shutil
 import stat
 import sys
@@ -28,7 +36,10 @@ from typing import IO, Any, BinaryIO, TextIO, cast
 
 from excavator.errors import OutputError
 
-__all__ = ["Outputs", "write_atomically"]
+__all__ = ["PARTIAL", "Outputs", "free_space", "landing", "write_atomically"]
+
+PARTIAL = "excavator-partial"
+"""The word in a partial file's name: ``.NAME.excavator-partial.PID.RANDOM``."""
 
 SPOOL_IN_MEMORY = 8 << 20
 """Bytes of spooled output (stdout, devices) kept in memory before it goes to a temporary
@@ -86,9 +97,10 @@ class _Atomic(_Entry):
     """A regular file: a temporary file beside it, renamed over it."""
 
     def __init__(self, shown: Path, target: Path, binary: bool) -> None:
+        _remove_dead_partials(target)
         try:
             fd, self.tmp = tempfile.mkstemp(
-                prefix=f".{target.name}.", suffix=".tmp", dir=target.parent
+                prefix=f".{target.name}.{PARTIAL}.{os.getpid()}.", dir=target.parent
             )
         except OSError as error:
             raise _named(shown, error) from None
@@ -128,6 +140,11 @@ class _Direct(_Entry):
         self.target = target
         super().__init__(shown, binary, tempfile.SpooledTemporaryFile(max_size=SPOOL_IN_MEMORY))  # noqa: SIM115
 
+    def prepare(self) -> None:
+        super().prepare()
+        if self.target is None and _is_terminal(sys.stdout):
+            _screenful(self.raw)
+
     def commit(self) -> None:
         self.raw.seek(0)
         try:
@@ -142,6 +159,35 @@ class _Direct(_Entry):
             raise _named(self.shown, error) from None
         finally:
             self.raw.close()
+
+
+def _is_terminal(stream: Any) -> bool:
+    try:
+        return bool(stream.isatty())
+    except (AttributeError, ValueError):
+        return False
+
+
+def _screenful(spool: IO[bytes]) -> None:
+    """Refuse to pour a CSV longer than the terminal's screen onto it: say what it is and how
+    to send it elsewhere. Tables, JSON and prose are shown whatever their length."""
+    spool.seek(0)
+    header = spool.readline(4096)
+    if not _CSV_HEADER.match(header):
+        return
+    lines, size = (
+        1 + sum(block.count(b"\n") for block in iter(lambda: spool.read(1 << 20), b"")),
+        spool.tell(),
+    )
+    if lines <= shutil.get_terminal_size().lines:
+        return
+    raise OutputError(
+        f"stdout: the CSV is {_size(size)} ({lines:,} lines), more than a screen: send it to a "
+        "file with --output FILE, or to a pipe (| less, > FILE)"
+    )
+
+
+_CSV_HEADER = re.compile(rb"^[A-Za-z_][A-Za-z0-9_]*(,[A-Za-z_][A-Za-z0-9_.]*)+\r?\n$")
 
 
 def _to_stdout(spool: IO[bytes]) -> None:
@@ -245,6 +291,55 @@ def _entry(path: Path | None, binary: bool) -> _Entry:
     if not os.access(target, os.W_OK):
         raise OutputError(f"{path}: cannot write: Permission denied")
     return _Direct(path, target, binary)
+
+
+def _remove_dead_partials(target: Path) -> None:
+    """Remove the partials of ``target`` left by runs whose process is gone (SIGKILL, a power
+    cut); a live process's partial, or one whose process cannot be told, is left alone."""
+    prefix = f".{target.name}.{PARTIAL}."
+    try:
+        names = [n for n in os.listdir(target.parent) if n.startswith(prefix)]
+    except OSError:
+        return
+    for name in names:
+        pid = name[len(prefix) :].split(".", 1)[0]
+        if pid.isdigit() and not _alive(int(pid)):
+            with contextlib.suppress(OSError):
+                os.unlink(target.parent / name)
+
+
+def _alive(pid: int) -> bool:
+    """Whether process ``pid`` exists (another user's counts as alive)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:
+        return True
+    return True
+
+
+def landing(path: Path | None, size: float) -> Path | None:
+    """The folder whose file system takes ``size`` bytes written to ``path`` (None: stdout):
+    a regular file's own folder; the temporary folder for what the spool cannot keep in
+    memory (stdout, devices, FIFOs); None where nothing lands on a disk, or the path cannot
+    be written at all (its own error comes when it is opened)."""
+    if path is not None:
+        target = Path(os.path.realpath(path))
+        try:
+            mode = target.stat().st_mode
+        except FileNotFoundError:
+            return target.parent if target.parent.is_dir() else None
+        except OSError:
+            return None
+        if stat.S_ISREG(mode):
+            return target.parent
+    return Path(tempfile.gettempdir()) if size > SPOOL_IN_MEMORY else None
+
+
+def free_space(folder: Path) -> int:
+    """Bytes free to an unprivileged user on ``folder``'s file system."""
+    return shutil.disk_usage(folder).free
 
 
 def write_atomically(path: Path, text: str) -> None:

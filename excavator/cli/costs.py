@@ -1,0 +1,294 @@
+"""What a run will cost, checked before it starts: the bytes it writes against the free space
+where they land, and its time against the time budget.
+
+A command whose size a user sets (``forces --samples``, ``envelope --grid``, ``simulate
+--duration``) names that knob as a ``Size``. Where the run is larger than the knob's
+``small``, two pilot runs of the command itself, at the knob's ``pilot`` values and with every
+output counted instead of written, measure on this machine the bytes of each output and the
+seconds per unit of work. Both are linear in the work's units (samples, poses, steps), so the
+full run's bytes and seconds follow by extrapolation. This is the calibration the docs'
+contract page describes: the bytes come out within a few per cent; the time is the pilots'
+rate, so it is as good as the machine is steady.
+
+A run whose outputs do not fit (``output.landing`` says where each lands, the spool of stdout
+included) or whose time is over the budget (``budget.time_budget``) is refused in one line
+that gives the estimate, what there is, and the largest knob that would fit.
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import math
+import time
+import warnings
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from functools import partial
+from pathlib import Path
+from typing import IO, TYPE_CHECKING, Any, BinaryIO, cast
+
+from excavator.errors import ExcavatorError
+from excavator.io.output import Outputs
+
+if TYPE_CHECKING:
+    from excavator.cli.registry import Command
+
+__all__ = ["Estimate", "Size", "check", "estimate", "pilot"]
+
+_FORMATS = {"table": "table", "csv": "CSV", "json": "JSON", "markdown": "Markdown table"}
+
+
+@dataclass(frozen=True)
+class Size:
+    """A command's size knob: the option a user shrinks, its value and the work it makes.
+
+    ``units(value)`` is the work (``unit``: samples, poses, steps) at a value of the knob;
+    ``pilot`` are two small values whose runs measure bytes and seconds per unit; at or below
+    ``small`` units of work the run is known small and is not estimated. ``less`` is False
+    for a knob whose larger values are less work (``--dt``). ``pilot_args`` are set on the
+    pilots too (a trajectory's pilots run on the move); ``setting`` turns a pilot's value into the
+    option's (a list's first items); ``advice`` replaces "use OPTION VALUE or less" where no
+    option shrinks the run. ``rate`` (s, s per unit), where given, is a constant measured on
+    the machine the docs name, in place of pilots too long to run: the outputs are small."""
+
+    option: str
+    attribute: str
+    value: float
+    unit: str
+    units: Callable[[float], float]
+    pilot: tuple[float, float]
+    small: float
+    integer: bool = True
+    less: bool = True
+    pilot_args: dict[str, Any] = field(default_factory=dict)
+    setting: Callable[[float], Any] | None = None
+    advice: str | None = None
+    rate: tuple[float, float] | None = None
+
+    def is_small(self) -> bool:
+        return self.units(self.value) <= self.small
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """A run's bytes per output (None: stdout) and seconds, linear in the work's units:
+    ``at(units)`` gives them for another size of the same run."""
+
+    size: Size
+    units: tuple[float, float]
+    seconds: tuple[float, float]
+    writes: dict[Path | None, tuple[float, float]]
+
+    def _line(self, pair: tuple[float, float], units: float) -> float:
+        (u1, u2), (y1, y2) = self.units, pair
+        slope = max((y2 - y1) / (u2 - u1), 0.0)
+        return max(y2 + slope * (units - u2), 0.0)
+
+    def time(self, units: float | None = None) -> float:
+        """Seconds of the run at ``units`` (default: the run's own)."""
+        return self._line(
+            self.seconds, self.size.units(self.size.value) if units is None else units
+        )
+
+    def bytes(self, path: Path | None, units: float | None = None) -> float:
+        """Bytes written to ``path`` (None: stdout) at ``units`` (default: the run's own)."""
+        return self._line(
+            self.writes[path], self.size.units(self.size.value) if units is None else units
+        )
+
+
+class _Counter(io.RawIOBase):
+    """A stream that keeps only the number of bytes written to it."""
+
+    def __init__(self) -> None:
+        self.count = 0
+
+    def writable(self) -> bool:
+        return True
+
+    def write(self, data: Any) -> int:
+        size = memoryview(data).nbytes
+        self.count += size
+        return size
+
+    def tell(self) -> int:
+        return self.count
+
+    def seekable(self) -> bool:
+        return False
+
+
+class _Counting(Outputs):
+    """A pilot's outputs: every stream counts its bytes, nothing is written."""
+
+    def __init__(self) -> None:
+        super().__init__(quiet=True)
+        self.counters: dict[Path | None, tuple[_Counter, IO[Any]]] = {}
+
+    def _open(self, path: Path | None, binary: bool) -> IO[Any]:
+        counter = _Counter()
+        raw = cast(BinaryIO, counter)
+        stream = (
+            raw if binary else cast(IO[Any], io.TextIOWrapper(raw, encoding="utf-8", newline=""))
+        )
+        self.counters[path] = counter, stream
+        return stream
+
+    def sizes(self) -> dict[Path | None, float]:
+        for _, stream in self.counters.values():
+            stream.flush()
+        return {path: float(counter.count) for path, (counter, _) in self.counters.items()}
+
+
+def pilot(
+    command: Command, args: argparse.Namespace, value: float
+) -> tuple[float, dict[Path | None, float]]:
+    """Seconds and bytes per output of ``command`` run at ``value`` of its knob, its outputs
+    counted and not written."""
+    size = command.size(args) if command.size is not None else None
+    assert size is not None
+    setting = value if size.setting is None else size.setting(value)
+    given = {**vars(args), size.attribute: setting, "quiet": True, "strict": False}
+    trial = argparse.Namespace(**{**given, **size.pilot_args})
+    counting = _Counting()
+    start = time.perf_counter()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        command.run(trial, counting)
+    return time.perf_counter() - start, counting.sizes()
+
+
+def estimate(command: Command, args: argparse.Namespace, always: bool = False) -> Estimate | None:
+    """The run's estimate from two pilots (module docstring); None for a command without a
+    size, or a run known small (unless ``always``)."""
+    size = command.size(args) if command.size is not None else None
+    if size is None or (size.is_small() and not always):
+        return None
+    low, high = size.pilot
+    units = (size.units(low), size.units(high))
+    if size.rate is not None:
+        fixed, rate = size.rate
+        return Estimate(size, units, (fixed + rate * units[0], fixed + rate * units[1]), {})
+    pilot(command, args, low)  # warms what a first run pays once: imports, caches, compiling
+    t1, b1 = pilot(command, args, low)
+    t2, b2 = pilot(command, args, high)
+    writes = {path: (b1.get(path, 0.0), b2.get(path, 0.0)) for path in {*b1, *b2}}
+    return Estimate(size, units, (t1, t2), writes)
+
+
+def check(command: Command, args: argparse.Namespace) -> None:
+    """Refuse, in one line, a run whose outputs do not fit where they land, or whose time is
+    over the budget; nothing is written and nothing else computed first."""
+    found = estimate(command, args)
+    if found is not None:
+        _check_disk(found, args)
+        _check_time(found)
+
+
+def _check_disk(found: Estimate, args: argparse.Namespace) -> None:
+    from excavator.io import output
+
+    folders: dict[Path, list[Path | None]] = {}
+    for path in found.writes:
+        folder = output.landing(path, found.bytes(path))
+        if folder is not None:
+            folders.setdefault(folder, []).append(path)
+    for folder, paths in folders.items():
+        free = output.free_space(folder)
+        need = sum(found.bytes(path) for path in paths)
+        if need <= free:
+            continue
+        names = " and ".join(_what(path, args) for path in paths)
+        verb = "would take" if len(paths) == 1 else "would take together"
+        fit = _largest(found, partial(_fits, found, paths, free))
+        raise ExcavatorError(
+            f"{names} {verb} about {_bytes(need)} and {folder} has {_bytes(free)} free; "
+            f"{_advice(found.size, fit)}"
+        )
+
+
+def _fits(found: Estimate, paths: list[Path | None], free: float, units: float) -> bool:
+    return sum(found.bytes(path, units) for path in paths) <= free
+
+
+def _check_time(found: Estimate) -> None:
+    from excavator.budget import time_budget
+
+    budget, seconds = time_budget(), found.time()
+    if seconds <= budget:
+        return
+    size = found.size
+    fit = _largest(found, lambda units: found.time(units) <= budget)
+    raise ExcavatorError(
+        f"{_count(size.units(size.value))} {size.unit} would take about {_duration(seconds)}; "
+        f"{_advice(size, fit)}, or --time-budget {_ceiling(seconds)}"
+    )
+
+
+def _largest(found: Estimate, fits: Callable[[float], bool]) -> float | None:
+    """The knob's value nearest the run's whose work ``fits``, at the knob's display
+    precision; None where not even the first pilot's does."""
+    size = found.size
+    low, high = size.pilot[0], size.value
+    if not fits(size.units(low)):
+        return None
+    for _ in range(200):  # bisection on the knob, in log space: the work is monotonic in it
+        middle = math.sqrt(low * high)
+        low, high = (middle, high) if fits(size.units(middle)) else (low, middle)
+    return _rounded(low, size)
+
+
+def _rounded(value: float, size: Size) -> float:
+    """``value`` to three significant digits, towards less work."""
+    digits = 10 ** (math.floor(math.log10(value)) - 2)
+    steps = value / digits
+    rounded = (math.floor(steps) if size.less else math.ceil(steps)) * digits
+    return float(math.floor(rounded)) if size.integer and size.less else rounded
+
+
+def _advice(size: Size, fit: float | None) -> str:
+    if size.advice is not None:
+        return size.advice
+    if fit is None:
+        return f"use a smaller {size.option}" if size.less else f"use a larger {size.option}"
+    shown = f"{int(fit)}" if size.integer else f"{fit:g}"
+    return f"use {size.option} {shown} or {'less' if size.less else 'more'}"
+
+
+def _what(path: Path | None, args: argparse.Namespace) -> str:
+    if path is None:
+        return f"the {_FORMATS.get(getattr(args, 'format', ''), 'output')}"
+    return str(path)
+
+
+def _bytes(size: float) -> str:
+    """Bytes for people, decimal as disks are sold: 615 GB, 38 GB, 2.1 MB."""
+    for unit, scale in (("TB", 1e12), ("GB", 1e9), ("MB", 1e6), ("kB", 1e3)):
+        if size >= scale:
+            shown = size / scale
+            return f"{shown:.0f} {unit}" if shown >= 10 else f"{shown:.1f} {unit}"
+    return f"{size:.0f} B"
+
+
+def _count(units: float) -> str:
+    """A count for people: 27,000 below a million, else 2.7·10^10."""
+    if units < 1e6:
+        return f"{units:,.0f}"
+    mantissa, exponent = f"{units:.1e}".split("e")
+    return f"{mantissa}·10^{int(exponent)}"
+
+
+def _duration(seconds: float) -> str:
+    for unit, scale in (("days", 86400.0), ("hours", 3600.0), ("minutes", 60.0)):
+        if seconds >= 2 * scale:
+            return f"{seconds / scale:.1f} {unit}"
+    return f"{seconds:.0f} s"
+
+
+def _ceiling(seconds: float) -> str:
+    """A --time-budget that would take ``seconds``: whole hours, minutes or seconds up."""
+    for unit, scale in (("h", 3600.0), ("m", 60.0)):
+        if seconds >= scale:
+            return f"{math.ceil(seconds / scale)}{unit}"
+    return f"{math.ceil(seconds)}s"
