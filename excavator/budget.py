@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import os
 import re
+from collections.abc import Callable
+from typing import TypeVar
 
 from excavator.errors import ExcavatorError
 
@@ -38,6 +40,7 @@ ENVIRONMENT = "EXCAVATOR_MEMORY_BUDGET"
 _SUFFIX = {"": 1, "k": 1 << 10, "m": 1 << 20, "g": 1 << 30, "t": 1 << 40}
 _SIZE = re.compile(r"^\s*([0-9]+(?:\.[0-9]*)?)\s*([kmgt]?)(?:i?b)?\s*$", re.IGNORECASE)
 _override: int | None = None
+_Value = TypeVar("_Value", int, float)
 DEFAULT_TIME_BUDGET = 3600.0
 """Seconds: one hour."""
 TIME_ENVIRONMENT = "EXCAVATOR_TIME_BUDGET"
@@ -62,7 +65,7 @@ def memory_budget() -> int:
     if _override is not None:
         return _override
     text = os.environ.get(ENVIRONMENT)
-    return DEFAULT_BUDGET if text is None else parse_size(text)
+    return DEFAULT_BUDGET if text is None else _from_environment(ENVIRONMENT, parse_size, text)
 
 
 def set_budget(size: int | None) -> None:
@@ -113,7 +116,17 @@ def time_budget() -> float:
     if _time_override is not None:
         return _time_override
     text = os.environ.get(TIME_ENVIRONMENT)
-    return DEFAULT_TIME_BUDGET if text is None else parse_duration(text)
+    if text is None:
+        return DEFAULT_TIME_BUDGET
+    return _from_environment(TIME_ENVIRONMENT, parse_duration, text)
+
+
+def _from_environment(name: str, parse: Callable[[str], _Value], text: str) -> _Value:
+    """``parse(text)`` of the environment variable ``name``, whose errors name it."""
+    try:
+        return parse(text)
+    except ExcavatorError as error:
+        raise ExcavatorError(f"{name}: {error}") from None
 
 
 def set_time_budget(seconds: float | None) -> None:

@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import os
+
+if "PYTEST_XDIST_WORKER" in os.environ:  # one core per worker: OpenMP would fight the others
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
 import sys
 import tempfile
 from collections.abc import Callable

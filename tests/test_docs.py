@@ -44,16 +44,33 @@ def test_the_pages_have_examples():
     assert "README.md" in pages and len(pages) >= 4
 
 
+@pytest.fixture(scope="module")
+def folder_of(tmp_path_factory):
+    """A page's own working folder, shared by its examples in order (as a user's shell is):
+    the checkout's files linked in, the examples' outputs written there and nowhere else."""
+    made: dict[str, Path] = {}
+
+    def folder(page: str) -> Path:
+        if page not in made:
+            made[page] = tmp_path_factory.mktemp("page")
+            for item in ROOT.iterdir():
+                if item.name != ".git":
+                    (made[page] / item.name).symlink_to(item)
+        return made[page]
+
+    return folder
+
+
 @pytest.mark.parametrize(
     ("page", "command", "expected"), EXAMPLES, ids=[f"{p}: {c[:50]}" for p, c, _ in EXAMPLES]
 )
-def test_console_example(page, command, expected):
+def test_console_example(page, command, expected, folder_of):
     python = f"{sys.executable} -m excavator"
     shell = re.sub(r"(^|\| )excavator\b", lambda m: m.group(1) + python, command)
     shell = re.sub(r"^python\b", sys.executable, shell)
     result = subprocess.run(
         ["bash", "-o", "pipefail", "-c", shell + " 2>&1"],
-        cwd=ROOT,
+        cwd=folder_of(page),
         capture_output=True,
         text=True,
         check=False,

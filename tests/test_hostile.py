@@ -2,8 +2,8 @@
 its own, and checks the contract of SECURITY.md: the exit status, exactly one line on stderr
 and no traceback, nothing on stdout, and no file created or changed.
 
-Cases are grouped in six classes: parameter files, trajectory files, values on the command
-line, outputs, signals and the viewer. Those that could allocate without bound run under
+Cases are grouped in seven classes: parameter files, trajectory files, values on the command
+line, outputs, signals, the viewer and the budgets of disk and time. Those that could allocate without bound run under
 ``RLIMIT_AS``, so that a missing check fails the test instead of eating the machine.
 """
 
@@ -44,6 +44,7 @@ class Case:
     limited: bool = False
     signal: int | None = None
     setup: Callable[[Path], None] | None = None
+    env: dict[str, str] = field(default_factory=dict)
 
 
 def _edit(text: str, old: str, new: str) -> str:
@@ -481,6 +482,76 @@ VIEWER = [
     ),
 ]
 
+PAYLOADS_1000 = ",".join(["10"] * 1000)
+
+BUDGETS = [
+    Case("forces 1e9 samples", ("forces", "--samples", "1000000000"), "would take about"),
+    Case(
+        "forces 1e9 CSV to a file",
+        ("forces", "--samples", "1000000000", "--format", "csv", "--output", "{d}/f.csv"),
+        "would take about",
+    ),
+    Case("envelope grid 3000", ("envelope", "--grid", "3000"), "poses would take about"),
+    Case(
+        "envelope with its plot",
+        ("envelope", "--grid", "2000", "--plot", "{d}/heat.png", "--output", "{d}/worst.txt"),
+        "poses would take about",
+    ),
+    Case("simulate 1e6 s", ("simulate", "--duration", "1e6"), "steps would take about"),
+    Case(
+        "simulate 1e6 s to a page",
+        ("simulate", "--duration", "1e6", "--html", "{d}/p.html"),
+        "would take about",
+    ),
+    Case("energy 1e6 s", ("energy", "--duration", "1e6"), "steps would take about"),
+    Case(
+        "batch of long runs",
+        ("simulate", "--batch", "100000", "--duration", "30"),
+        "env-steps would take about",
+    ),
+    Case(
+        "a page of 1e8 frames",
+        ("play", "--html", "{d}/p.html", "--samples", "100000000"),
+        "would take about",
+    ),
+    Case(
+        "a thousand cycles in a second",
+        ("synth-log", "--payloads", PAYLOADS_1000, "--time-budget", "1s", "--output", "{d}/l.csv"),
+        "cycles would take about",
+    ),
+    Case(
+        "evaluation over budget",
+        ("evaluate", "--cycles", "5000", "--time-budget", "5m"),
+        "test cycles would take about",
+    ),
+    Case(
+        "time budget of one second",
+        ("forces", "--samples", "1000000", "--format", "json", "--time-budget", "1s"),
+        "samples would take about",
+    ),
+    Case("time budget words", ("forces", "--time-budget", "soon"), "--time-budget: time budget"),
+    Case("time budget zero", ("forces", "--time-budget", "0"), "must be over 0 s"),
+    Case("time budget negative", ("forces", "--time-budget", "-1h"), "--time-budget"),
+    Case(
+        "time budget in the environment",
+        ("urdf",),
+        "EXCAVATOR_TIME_BUDGET: time budget must be a duration",
+        env={"EXCAVATOR_TIME_BUDGET": "tomorrow"},
+    ),
+    Case(
+        "memory budget in the environment",
+        ("urdf",),
+        "EXCAVATOR_MEMORY_BUDGET: memory budget must be a size",
+        env={"EXCAVATOR_MEMORY_BUDGET": "lots"},
+    ),
+    Case(
+        "a trajectory from /dev/zero over budget",
+        ("forces", "--trajectory", "/dev/zero", "--time-budget", "1s"),
+        "/dev/zero",
+        limited=True,
+    ),
+]
+
 CLASSES = {
     "parameter file": PARAMETER_FILES,
     "trajectory file": TRAJECTORY_FILES,
@@ -488,6 +559,7 @@ CLASSES = {
     "output": OUTPUTS,
     "signal": SIGNALS,
     "viewer": VIEWER,
+    "budget": BUDGETS,
 }
 CASES = [
     pytest.param(case, id=f"{kind}: {case.id}") for kind, cases in CLASSES.items() for case in cases
@@ -495,7 +567,7 @@ CASES = [
 
 
 def test_the_suite_is_large_enough():
-    assert len(CASES) >= 60
+    assert len(CASES) >= 72
     assert all(len(cases) >= 5 for cases in CLASSES.values())
 
 
@@ -519,7 +591,7 @@ def _listening(pid: int) -> str:
 def _run(case: Case, folder: Path) -> subprocess.CompletedProcess[str]:
     argv = [a.replace("{d}", str(folder)) for a in case.argv]
     command = [sys.executable, "-m", "excavator", *argv]
-    env = {**os.environ, "COLUMNS": "100"}
+    env = {**os.environ, "COLUMNS": "100", **case.env}
     if case.signal is None:
         return subprocess.run(
             command,

@@ -214,12 +214,14 @@ def _run(argv: Sequence[str] | None) -> int:
     args, extra = parser.parse_known_args(argv)
     if extra:
         raise UsageError(_unrecognised(parser, args.command, extra))
-    from excavator.budget import set_budget, set_time_budget
+    from excavator import budget as budgets
     from excavator.cli.costs import check
     from excavator.io.output import Outputs
 
-    set_budget(args.memory_budget)
-    set_time_budget(args.time_budget)
+    # the environment's budgets are read here, so that a bad one is bad input in any run
+    memory, seconds = args.memory_budget, args.time_budget
+    budgets.set_budget(budgets.memory_budget() if memory is None else memory)
+    budgets.set_time_budget(budgets.time_budget() if seconds is None else seconds)
     try:
         check(known[args.command], args)
         outputs = Outputs(f"excavator {args.command}", quiet=args.quiet)
@@ -228,8 +230,8 @@ def _run(argv: Sequence[str] | None) -> int:
             warnings.simplefilter("ignore", RuntimeWarning)
             failures = known[args.command].run(args, outputs)
     finally:
-        set_budget(None)
-        set_time_budget(None)
+        budgets.set_budget(None)
+        budgets.set_time_budget(None)
     for line in failures:
         print(f"excavator {args.command}: {line}", file=sys.stderr)
     return EXIT_INFEASIBLE if failures else 0

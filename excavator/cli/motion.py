@@ -314,9 +314,13 @@ def _forces_size(args: argparse.Namespace) -> Size:
 
 
 def _rows(path: Path) -> int:
-    """The lines of a file, read in blocks (0 where it cannot be read: its own error comes
-    when it is loaded)."""
+    """The lines of a regular file, read in blocks (0 for a device or a FIFO, which may never
+    end, or where it cannot be read: their own errors come when it is loaded)."""
+    import stat
+
     try:
+        if not stat.S_ISREG(path.stat().st_mode):
+            return 0
         with path.open("rb") as file:
             return sum(block.count(b"\n") for block in iter(lambda: file.read(1 << 20), b""))
     except OSError:
