@@ -3,8 +3,9 @@ its own, and checks the contract of SECURITY.md: the exit status, exactly one li
 and no traceback, nothing on stdout, and no file created or changed.
 
 Cases are grouped in seven classes: parameter files, trajectory files, values on the command
-line, outputs, signals, the viewer and the budgets of disk and time. Those that could allocate without bound run under
-``RLIMIT_AS``, so that a missing check fails the test instead of eating the machine.
+line, outputs, signals, the viewer and the budgets of disk and time. Those that could
+allocate without bound run under ``RLIMIT_AS``, so that a missing check fails the test
+instead of eating the machine.
 """
 
 from __future__ import annotations
