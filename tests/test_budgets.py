@@ -40,7 +40,7 @@ def test_estimated_bytes_of_forces_are_within_ten_percent(tmp_path, fmt):
 
 
 def test_estimated_bytes_of_envelope_are_within_ten_percent(tmp_path):
-    for grid in (12, 24, 36):
+    for grid in (40, 70, 100):
         target, plot = tmp_path / f"worst-{grid}.json", tmp_path / f"heat-{grid}.png"
         argv = ["envelope", "--grid", str(grid), "--format", "json", "--output", str(target)]
         argv += ["--plot", str(plot)]

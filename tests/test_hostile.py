@@ -305,7 +305,7 @@ CLI_VALUES = [
         "--dt 0.5 s is longer than --duration 0.1 s",
     ),
     Case("grid 1", ("envelope", "--grid", "1"), "must be at least 2"),
-    Case("grid 10^6", ("envelope", "--grid", "1000000"), "would need about", limited=True),
+    Case("grid 10^6", ("envelope", "--grid", "1000000"), "poses would take about", limited=True),
     Case("speed 0", ("play", "--speed", "0"), "--speed: must be a positive number"),
     Case("slew nan", ("forces", "--slew", "nan"), "--slew: must be a number of degrees"),
     Case("soils /dev/zero", ("cycle", "--soils", "/dev/zero"), "soils file larger than"),
@@ -333,7 +333,7 @@ CLI_VALUES = [
     Case(
         "page of 10^9 steps",
         ("simulate", "--duration", "1e6", "--html", "{d}/p.html"),
-        "a playback page of 1000000000 steps would need about",
+        "p.html would take about",
         limited=True,
     ),
     Case("gains", ("simulate", "--gains=-1,2"), "--gains: must be"),
@@ -401,28 +401,28 @@ OUTPUTS = [
 SIGNALS = [
     Case(
         "forces SIGINT",
-        ("forces", "--samples", "100000000", "--format", "csv", "--output", "{d}/out.csv"),
+        ("forces", "--samples", "2000000", "--format", "csv", "--output", "{d}/out.csv"),
         "excavator: interrupted",
         130,
         signal=signal.SIGINT,
     ),
     Case(
         "forces SIGTERM",
-        ("forces", "--samples", "100000000", "--output", "{d}/out.txt"),
+        ("forces", "--samples", "2000000", "--output", "{d}/out.txt"),
         "stopped by SIGTERM",
         143,
         signal=signal.SIGTERM,
     ),
     Case(
         "forces SIGHUP",
-        ("forces", "--samples", "100000000", "--format", "json"),
+        ("forces", "--samples", "1000000", "--format", "json"),
         "stopped by SIGHUP",
         129,
         signal=signal.SIGHUP,
     ),
     Case(
         "forces to stdout SIGINT",
-        ("forces", "--samples", "100000000", "--format", "csv"),
+        ("forces", "--samples", "2000000", "--format", "csv"),
         "excavator: interrupted",
         130,
         signal=signal.SIGINT,
@@ -507,7 +507,7 @@ BUDGETS = [
     Case("energy 1e6 s", ("energy", "--duration", "1e6"), "steps would take about"),
     Case(
         "batch of long runs",
-        ("simulate", "--batch", "100000", "--duration", "30"),
+        ("simulate", "--batch", "100000", "--duration", "100"),
         "env-steps would take about",
     ),
     Case(

@@ -383,26 +383,33 @@ def benchmark(
     envs: int = 1000,
     grid: int = 100,
     progress: Callable[[Iterable[Any], int], Iterable[Any]] | None = None,
+    only: str | None = None,
 ) -> list[Row]:
     """Measure the formulations over ``samples`` states of the move operation, the pipeline
     over ``pipeline_samples``, the envelope over ``grid``^3 poses, the start-up of
-    ``excavator forces``, and the engine: one run, a batch of ``envs`` and its compilation.
+    ``excavator forces``, the engine (one run, a batch of ``envs`` and its compilation), the
+    hydraulic move, and the estimates of runs before they start; ``only`` one of SECTIONS.
     ``progress`` wraps the stages (and their count) for a progress bar."""
-    op = move_operation(model, samples)
-    stages: list[Callable[[], list[Row]]] = [
-        lambda: _formulation_rows(model, op, repeats),
-        lambda: [_pipeline_row(model, pipeline_samples, repeats)],
-        lambda: [_envelope_row(model, grid, repeats)],
-        lambda: [_startup_row(repeats)],
-        lambda: [_simulate_command_row(model, repeats)],
-        lambda: _engine_rows(model, repeats, envs),
-        lambda: _hydraulic_rows(model, repeats),
-        lambda: _estimate_rows(pipeline_samples, grid),
-    ]
-    shown: Iterable[Callable[[], list[Row]]] = stages
+    stages: dict[str, Callable[[], list[Row]]] = {
+        "formulations": lambda: _formulation_rows(model, move_operation(model, samples), repeats),
+        "pipeline": lambda: [
+            _pipeline_row(model, pipeline_samples, repeats),
+            _envelope_row(model, grid, repeats),
+        ],
+        "start-up": lambda: [_startup_row(repeats), _simulate_command_row(model, repeats)],
+        "engine": lambda: _engine_rows(model, repeats, envs),
+        "hydraulic": lambda: _hydraulic_rows(model, repeats),
+        "estimate": lambda: _estimate_rows(pipeline_samples, grid),
+    }
+    chosen = [stage for name, stage in stages.items() if only in (None, name)]
+    shown: Iterable[Callable[[], list[Row]]] = chosen
     if progress is not None:
-        shown = progress(stages, len(stages))
+        shown = progress(chosen, len(chosen))
     return [row for stage in shown for row in stage()]
+
+
+SECTIONS = ("formulations", "pipeline", "start-up", "engine", "hydraulic", "estimate")
+"""What ``excavator bench --only`` can measure alone."""
 
 
 def _estimate_rows(samples: int, grid: int) -> list[Row]:

@@ -47,10 +47,12 @@ class Size:
     ``pilot`` are two small values whose runs measure bytes and seconds per unit; at or below
     ``small`` units of work the run is known small and is not estimated. ``less`` is False
     for a knob whose larger values are less work (``--dt``). ``pilot_args`` are set on the
-    pilots too (a trajectory's pilots run on the move); ``setting`` turns a pilot's value into the
-    option's (a list's first items); ``advice`` replaces "use OPTION VALUE or less" where no
-    option shrinks the run. ``rate`` (s, s per unit), where given, is a constant measured on
-    the machine the docs name, in place of pilots too long to run: the outputs are small."""
+    pilots too (a trajectory's pilots run on the move); ``setting`` turns a pilot's value
+    into the option's (a list's first items); ``output(value)``, where given, is what the
+    outputs' size grows with, where not the work (a heat map grows with --grid, not its
+    cube); ``advice`` replaces "use OPTION VALUE or less" where no option shrinks the run.
+    ``rate`` (s, s per unit), where given, is a constant measured on the machine the docs
+    name, in place of pilots too long to run: the outputs are small."""
 
     option: str
     attribute: str
@@ -63,6 +65,7 @@ class Size:
     less: bool = True
     pilot_args: dict[str, Any] = field(default_factory=dict)
     setting: Callable[[float], Any] | None = None
+    output: Callable[[float], float] | None = None
     advice: str | None = None
     rate: tuple[float, float] | None = None
 
@@ -72,30 +75,32 @@ class Size:
 
 @dataclass(frozen=True)
 class Estimate:
-    """A run's bytes per output (None: stdout) and seconds, linear in the work's units:
-    ``at(units)`` gives them for another size of the same run."""
+    """A run's seconds, linear in the work's units, and bytes per output (None: stdout),
+    linear in the outputs' (``Size.output``), from the pilots at the knob's ``pilot``
+    values; ``time(value)`` and ``bytes(path, value)`` give them at any value of the knob
+    (default: the run's own)."""
 
     size: Size
-    units: tuple[float, float]
     seconds: tuple[float, float]
     writes: dict[Path | None, tuple[float, float]]
 
-    def _line(self, pair: tuple[float, float], units: float) -> float:
-        (u1, u2), (y1, y2) = self.units, pair
+    def _line(
+        self, pair: tuple[float, float], scale: Callable[[float], float], value: float
+    ) -> float:
+        (u1, u2), (y1, y2) = (scale(v) for v in self.size.pilot), pair
         slope = max((y2 - y1) / (u2 - u1), 0.0)
-        return max(y2 + slope * (units - u2), 0.0)
+        return max(y2 + slope * (scale(value) - u2), 0.0)
 
-    def time(self, units: float | None = None) -> float:
-        """Seconds of the run at ``units`` (default: the run's own)."""
-        return self._line(
-            self.seconds, self.size.units(self.size.value) if units is None else units
-        )
+    def time(self, value: float | None = None) -> float:
+        """Seconds of the run at ``value`` of the knob."""
+        size = self.size
+        return self._line(self.seconds, size.units, size.value if value is None else value)
 
-    def bytes(self, path: Path | None, units: float | None = None) -> float:
-        """Bytes written to ``path`` (None: stdout) at ``units`` (default: the run's own)."""
-        return self._line(
-            self.writes[path], self.size.units(self.size.value) if units is None else units
-        )
+    def bytes(self, path: Path | None, value: float | None = None) -> float:
+        """Bytes written to ``path`` (None: stdout) at ``value`` of the knob."""
+        size = self.size
+        scale = size.units if size.output is None else size.output
+        return self._line(self.writes[path], scale, size.value if value is None else value)
 
 
 class _Counter(io.RawIOBase):
@@ -166,15 +171,14 @@ def estimate(command: Command, args: argparse.Namespace, always: bool = False) -
     if size is None or (size.is_small() and not always):
         return None
     low, high = size.pilot
-    units = (size.units(low), size.units(high))
     if size.rate is not None:
         fixed, rate = size.rate
-        return Estimate(size, units, (fixed + rate * units[0], fixed + rate * units[1]), {})
+        return Estimate(size, (fixed + rate * size.units(low), fixed + rate * size.units(high)), {})
     pilot(command, args, low)  # warms what a first run pays once: imports, caches, compiling
     t1, b1 = pilot(command, args, low)
     t2, b2 = pilot(command, args, high)
     writes = {path: (b1.get(path, 0.0), b2.get(path, 0.0)) for path in {*b1, *b2}}
-    return Estimate(size, units, (t1, t2), writes)
+    return Estimate(size, (t1, t2), writes)
 
 
 def check(command: Command, args: argparse.Namespace) -> None:
@@ -208,8 +212,8 @@ def _check_disk(found: Estimate, args: argparse.Namespace) -> None:
         )
 
 
-def _fits(found: Estimate, paths: list[Path | None], free: float, units: float) -> bool:
-    return sum(found.bytes(path, units) for path in paths) <= free
+def _fits(found: Estimate, paths: list[Path | None], free: float, value: float) -> bool:
+    return sum(found.bytes(path, value) for path in paths) <= free
 
 
 def _check_time(found: Estimate) -> None:
@@ -219,7 +223,7 @@ def _check_time(found: Estimate) -> None:
     if seconds <= budget:
         return
     size = found.size
-    fit = _largest(found, lambda units: found.time(units) <= budget)
+    fit = _largest(found, lambda value: found.time(value) <= budget)
     raise ExcavatorError(
         f"{_count(size.units(size.value))} {size.unit} would take about {_duration(seconds)}; "
         f"{_advice(size, fit)}, or --time-budget {_ceiling(seconds)}"
@@ -231,11 +235,11 @@ def _largest(found: Estimate, fits: Callable[[float], bool]) -> float | None:
     precision; None where not even the first pilot's does."""
     size = found.size
     low, high = size.pilot[0], size.value
-    if not fits(size.units(low)):
+    if not fits(low):
         return None
     for _ in range(200):  # bisection on the knob, in log space: the work is monotonic in it
         middle = math.sqrt(low * high)
-        low, high = (middle, high) if fits(size.units(middle)) else (low, middle)
+        low, high = (middle, high) if fits(middle) else (low, middle)
     return _rounded(low, size)
 
 

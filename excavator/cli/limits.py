@@ -50,7 +50,7 @@ def _digging_forces_size(args: argparse.Namespace) -> Size:
 def _envelope_size(args: argparse.Namespace) -> Size:
     from excavator.cli.costs import Size
 
-    return Size("--grid", "grid", args.grid, "poses", _cube, (10, 60), 200**3)
+    return Size("--grid", "grid", args.grid, "poses", _cube, (10, 60), 200**3, output=float)
 
 
 def _cube(grid: float) -> float:

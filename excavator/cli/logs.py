@@ -129,6 +129,13 @@ def _excite_arguments(parser: argparse.ArgumentParser) -> None:
         default=0,
         help="seed of the design's random start (default: 0)",
     )
+    parser.add_argument(
+        "--iterations",
+        metavar="N",
+        type=options.whole(1, 10_000),
+        default=60,
+        help="SLSQP iterations of the design: fewer is faster and less exciting (default: 60)",
+    )
     options.output(parser)
 
 
@@ -139,7 +146,7 @@ def excite(args: argparse.Namespace, outputs: Outputs) -> Failures:
     from excavator.identification.excitation import PERIOD, design_excitation, fourier
     from excavator.io.reports import trajectory_csv
 
-    design = design_excitation(load_model(args.params, "none"), args.seed)
+    design = design_excitation(load_model(args.params, "none"), args.seed, args.iterations)
     t = np.arange(round(PERIOD / 1e-3) + 1) * 1e-3
     q, _, _ = fourier(design.coefficients, t)
     if not args.quiet:
@@ -324,6 +331,11 @@ def _evaluate_arguments(parser: argparse.ArgumentParser) -> None:
         type=Path,
         help="also draw estimated against true payload, a PNG (the [plot] extra)",
     )
+    parser.add_argument(
+        "--only",
+        choices=("weighing", "tip-force", "identification"),
+        help="run this evaluation alone (default: all three; identification takes most time)",
+    )
     options.formats(parser, "table", "json")
     options.output(parser)
 
@@ -356,13 +368,21 @@ def evaluate(args: argparse.Namespace, outputs: Outputs) -> Failures:
 
     model = load_model(args.params, "none")
     truth = load_model(perturbed(model.params, args.seed, args.spread), "none")
-    stages = [
-        lambda: evaluate_weighing(model, args.cycles, args.seed, truth=truth),
-        lambda: evaluate_tip_force(model, min(args.cycles, 10), args.seed, truth=truth),
-        lambda: evaluate_identification(model, args.seed, truth=truth),
-    ]
-    weighing, tip, fitting = (stage() for stage in progress(args, "evaluations")(stages, 3))
+    stages = {
+        "weighing": lambda: evaluate_weighing(model, args.cycles, args.seed, truth=truth),
+        "tip-force": lambda: evaluate_tip_force(
+            model, min(args.cycles, 10), args.seed, truth=truth
+        ),
+        "identification": lambda: evaluate_identification(model, args.seed, truth=truth),
+    }
+    chosen = [name for name in stages if args.only in (None, name)]
+    if args.plot is not None and "weighing" not in chosen:
+        raise ExcavatorError(f"--plot draws the weighing: not with --only {args.only}")
+    shown = progress(args, "evaluations")(chosen, len(chosen))
+    done = {name: stages[name]() for name in shown}
+    weighing, tip, fitting = (done.get(name) for name in stages)
     if args.plot is not None:
+        assert weighing is not None
         from excavator.io.plots import plot_weighing
 
         plot_weighing(weighing, outputs.open_binary(args.plot))
@@ -390,7 +410,10 @@ EXCITE = Command(
     "an exciting trajectory for identification (Fourier series)",
     _excite_arguments,
     excite,
-    ("excavator excite --output excitation.csv",),
+    (
+        "excavator excite --iterations 3 --output excitation.csv",
+        "excavator excite --output excitation.csv",
+    ),
     machine=False,
 )
 
@@ -436,7 +459,7 @@ EVALUATE = Command(
     _evaluate_arguments,
     evaluate,
     (
-        "excavator evaluate --cycles 3",
+        "excavator evaluate --only tip-force --cycles 2",
         "excavator evaluate --cycles 50 --plot weighing.png",
     ),
     machine=False,

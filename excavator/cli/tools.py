@@ -52,6 +52,13 @@ def _bench_arguments(parser: argparse.ArgumentParser) -> None:
         default=100,
         help="angles per joint of the envelope, N^3 poses (default: 100)",
     )
+    from excavator.cli.bench import SECTIONS  # imports Pinocchio: inside main's handlers
+
+    parser.add_argument(
+        "--only",
+        choices=SECTIONS,
+        help="measure this section alone (default: all; engine and hydraulic compile)",
+    )
     options.formats(parser, "table", "markdown")
     options.output(parser)
 
@@ -78,6 +85,7 @@ def bench(args: argparse.Namespace, outputs: Outputs) -> Failures:
         args.envs,
         args.grid,
         progress(args, "stages"),
+        args.only,
     )
     from excavator.io.layout import terminal_width
 
@@ -104,6 +112,7 @@ BENCH = Command(
     _bench_arguments,
     bench,
     (
+        "excavator bench --only formulations --samples 100 --repeats 1",
         "excavator bench --samples 100 --pipeline-samples 2000 --repeats 1 --envs 2 --grid 5",
         "excavator bench --format markdown",
     ),

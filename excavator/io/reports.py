@@ -329,17 +329,38 @@ def tip_force_report(table: np.ndarray, fmt: str) -> str:
 
 
 def evaluation_report(
-    weighing: dict[str, Any],
-    tip: dict[str, Any],
-    fitting: dict[str, Any],
+    weighing: dict[str, Any] | None,
+    tip: dict[str, Any] | None,
+    fitting: dict[str, Any] | None,
     cycles: int,
     seed: int,
     spread: float,
     fmt: str,
 ) -> str:
-    """``excavator evaluate``: weighing over noise, the tooth force and the identification."""
+    """``excavator evaluate``: weighing over noise, the tooth force and the identification,
+    each where it was run (None: left out by ``--only``)."""
     if fmt == "json":
-        return _json({"weighing": weighing, "tip_force": tip, "identification": fitting})
+        records = {"weighing": weighing, "tip_force": tip, "identification": fitting}
+        return _json({k: v for k, v in records.items() if v is not None})
+    paragraphs = []
+    if weighing is not None:
+        paragraphs.append(_weighing_lines(weighing, cycles, seed, spread))
+    if tip is not None:
+        paragraphs.append(
+            [
+                f"Tooth force, {tip['cycles']} cycles with a known dig profile, smoothed over "
+                f"{tip['window_s']:g} s: RMS magnitude error {tip['rms_magnitude_N']:.0f} N "
+                f"({tip['rms_magnitude_percent']:.2f} % of the {tip['breakout_N'] / 1e3:.1f} kN "
+                f"breakout), largest direction error {tip['max_direction_deg']:.1f} deg where "
+                "the force exceeds 20 % of breakout",
+            ]
+        )
+    if fitting is not None:
+        paragraphs.append(identification_lines(fitting))
+    return "\n\n".join("\n".join(lines) for lines in paragraphs) + "\n"
+
+
+def _weighing_lines(weighing: dict[str, Any], cycles: int, seed: int, spread: float) -> list[str]:
     lines = [
         f"Onboard weighing, {cycles} synthetic cycles (seed {seed}), payloads from "
         f"empty to 120 % of rated {weighing['rated_kg']:.2f} kg, fitted on "
@@ -349,22 +370,11 @@ def evaluation_report(
         "",
         "pressure noise [% of 35 MPa]  RMS error [kg]  [% of rated]  quasistatic [% of rated]",
     ]
-    lines += [
+    return lines + [
         f"{100 * row['noise']:28.2f}  {row['rms_kg']:14.3f}  {row['rms_percent']:12.2f}  "
         f"{row['quasistatic_percent']:24.2f}"
         for row in weighing["noise_sweep"]
     ]
-    lines += [
-        "",
-        f"Tooth force, {tip['cycles']} cycles with a known dig profile, smoothed over "
-        f"{tip['window_s']:g} s: RMS magnitude error {tip['rms_magnitude_N']:.0f} N "
-        f"({tip['rms_magnitude_percent']:.2f} % of the {tip['breakout_N'] / 1e3:.1f} kN "
-        f"breakout), largest direction error {tip['max_direction_deg']:.1f} deg where the force "
-        "exceeds 20 % of breakout",
-        "",
-        *identification_lines(fitting),
-    ]
-    return "\n".join(lines) + "\n"
 
 
 def identification_lines(fitting: dict[str, Any]) -> list[str]:
