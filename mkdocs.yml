@@ -28,6 +28,7 @@ nav:
       - "The house: layers and rooms": explanation/the-house.md
   - Reference:
       - Command line: reference/cli.md
+      - The contract: reference/contract.md
       - API: reference/api.md
       - File formats: reference/file-formats.md
       - The parameter file's fields: reference/parameter-fields.md

@@ -38,18 +38,7 @@ def test_every_command_is_one_record_of_its_room():
             assert callable(command.arguments) and command.summary
 
 
-SLOW_EXAMPLES = {"evaluate", "bench", "excite"}
-"""The commands whose first example takes tens of seconds: the evaluation's identification,
-every bench stage, the excitation's design."""
-
-
-@pytest.mark.parametrize(
-    "command",
-    [
-        pytest.param(c, marks=pytest.mark.slow) if c in SLOW_EXAMPLES else c
-        for c in sorted(COMMANDS)
-    ],
-)
+@pytest.mark.parametrize("command", sorted(COMMANDS))
 def test_every_subcommands_help_ends_with_an_example_that_runs(command, capsys, tmp_path):
     with pytest.raises(SystemExit):
         main([command, "--help"])
