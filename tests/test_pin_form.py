@@ -12,9 +12,12 @@ from xml.etree import ElementTree
 import numpy as np
 import pytest
 import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import excavator
 from excavator.cli import main
+from excavator.dynamics.algorithms import inverse_dynamics
 from excavator.machine import pin_form
 from excavator.machine.parameters import load_parameters
 
@@ -67,7 +70,9 @@ def test_pins_to_paper_and_back_is_exact(params, pin_file, tmp_path):
         if body == "unit":
             continue
         for name, xy in points.items():
-            np.testing.assert_allclose(again["pins"][body][name], xy, atol=1e-9)  # mm
+            if name not in pin_form.BRACKET_FRAME:
+                np.testing.assert_allclose(again["pins"][body][name], xy, atol=1e-9)  # mm
+    assert again["pins"]["bracket"]["frame"] == "machine"
 
 
 def test_the_same_forces_from_either_form(capsys, pin_file):
@@ -166,6 +171,12 @@ BAD_PINS = [
         "cylinders.boom.l_1C2: not in a pin file",
     ),
     (lambda r: r.update(chain=RAW["chain"]), "chain: not in a pin file"),
+    (lambda r: r["pins"]["bracket"].pop("frame"), "pins.bracket: say how it is drawn"),
+    (
+        lambda r: r["pins"]["bracket"].update(horizontal=[[0, 0], [1, 0]]),
+        "pins.bracket: say how it is drawn, in one way",
+    ),
+    (lambda r: r["pins"]["bracket"].update(frame="cad"), "pins.bracket.frame: must be 'machine'"),
 ]
 
 
@@ -300,3 +311,66 @@ def test_the_drawing_puts_the_whole_machine_where_the_file_says(params):
         x, y = side.transData.transform([gx - x0, gy - y0])
         assert float(use.get("x")) == pytest.approx(x, abs=0.01), gid
         assert float(use.get("y")) == pytest.approx(height - y, abs=0.01), gid
+
+
+def _turned(points, angle, shift):
+    c, si = math.cos(angle), math.sin(angle)
+    return {
+        n: [c * x - si * y + shift[0], si * x + c * y + shift[1]] for n, (x, y) in points.items()
+    }
+
+
+def _machine(path, poses):
+    """Lengths, dl/dq and RNEA torques of a parameter file at ``poses``."""
+    p = load_parameters(path)
+    model = excavator.load_model(p, "none")
+    length, jacobian = excavator.hydraulics.cylinder_lengths(p, poses)
+    rng = np.random.default_rng(0)
+    qd, qdd = rng.normal(size=poses.shape), rng.normal(size=poses.shape)
+    torque = inverse_dynamics(model, poses, qd, qdd)
+    return length, jacobian, torque
+
+
+MOVING = ("boom", "stick", "bucket", "link_B1H4", "link_B2H4")
+
+
+@settings(
+    max_examples=15, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    body=st.sampled_from(MOVING),
+    angle=st.floats(-math.pi, math.pi),
+    shift=st.tuples(st.floats(-5e3, 5e3), st.floats(-5e3, 5e3)),
+)
+def test_a_rigid_motion_of_a_moving_bodys_drawing_is_the_same_machine(
+    body, angle, shift, pin_file, random_poses, tmp_path_factory
+):
+    """Each moving body's frame is its own: turned and moved (mm) on its drawing, it gives
+    every length, dl/dq and torque to 1e-12 (relative)."""
+    raw = yaml.safe_load(pin_file.read_text(encoding="utf-8"))
+    raw["pins"][body] = _turned(raw["pins"][body], angle, shift)
+    moved = _write(tmp_path_factory.mktemp("moved") / "pins.yaml", raw)
+    for before, after in zip(
+        _machine(pin_file, random_poses), _machine(moved, random_poses), strict=True
+    ):
+        np.testing.assert_allclose(after, before, rtol=1e-12, atol=1e-12 * np.abs(before).max())
+
+
+def test_a_bracket_drawn_turned_with_its_horizontal_declared_is_the_same_machine(
+    pin_file, random_poses, tmp_path
+):
+    raw = yaml.safe_load(pin_file.read_text(encoding="utf-8"))
+    bracket = {k: v for k, v in raw["pins"]["bracket"].items() if k != "frame"}
+    turn, shift = 0.4, (250.0, -80.0)
+    turned = _turned({**bracket, "left": [0.0, 0.0], "right": [100.0, 0.0]}, turn, shift)
+    raw["pins"]["bracket"] = {n: turned[n] for n in bracket}
+    raw["pins"]["bracket"]["horizontal"] = [turned["left"], turned["right"]]
+    declared = _write(tmp_path / "declared.yaml", raw)
+    for before, after in zip(
+        _machine(pin_file, random_poses), _machine(declared, random_poses), strict=True
+    ):
+        np.testing.assert_allclose(after, before, rtol=1e-12, atol=1e-12 * np.abs(before).max())
+    raw["pins"]["bracket"].pop("horizontal")
+    raw["pins"]["bracket"]["frame"] = "machine"  # the same turned drawing, declared unturned
+    other = load_parameters(_write(tmp_path / "other.yaml", raw))
+    assert abs(other.chain["delta_L3"] - load_parameters(pin_file).chain["delta_L3"]) > 0.3

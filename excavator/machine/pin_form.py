@@ -3,9 +3,15 @@
 A pin file (``schema: excavator-pins/1``) is a parameter file whose geometry is written as the
 2-D coordinates of every joint and pin on every body, as a side-view drawing or a CAD model
 gives them, instead of the paper's triangle sides and angles (Table 1, Figures 2 and 5, eqs.
-20-29 and 34-39). Each body's coordinates are in a frame of its own, with any origin and any
-rotation, in ``pins.unit`` (mm or m); the drawing faces forward to +x with y up. The swing
-cylinder is given in a plan view (x forward, y to the machine's left) at theta1 = 0.
+20-29 and 34-39), in ``pins.unit`` (mm or m); the drawing faces forward to +x with y up. Each
+moving body (boom, stick, bucket, the links) is in a frame of its own, with any origin and
+any rotation: its two joints give its frame, so a rigid motion of its drawing gives the same
+machine. The bracket is not so: its frame is the machine's, on which gravity and the joint
+zeros hang, so a rotation of it describes another machine. It therefore declares how it is
+drawn: ``frame: machine`` (any origin, x forward and y up as the machine stands), or
+``horizontal: [[x, y], [x, y]]``, two points of its drawing on a horizontal line, the second
+ahead of the first, whose rotation is undone. A bracket that declares neither is refused. The
+swing cylinder is given in a plan view (x forward, y to the machine's left) at theta1 = 0.
 
 The bodies and their points (the paper's names):
 
@@ -119,6 +125,8 @@ def _points(raw: Any, where: str) -> dict[str, dict[str, np.ndarray]]:
         given = raw.get(body)
         if not isinstance(given, dict):
             raise ParameterError(f"{where}.{body}: missing body (its points: {', '.join(names)})")
+        if body == "bracket":
+            given = {k: v for k, v in given.items() if k not in BRACKET_FRAME}
         extra = sorted(set(map(str, given)) - set(names))
         if extra:
             raise ParameterError(f"{where}.{body}.{extra[0][:40]}: unknown point")
@@ -141,18 +149,52 @@ def _point(raw: Any, where: str) -> np.ndarray:
     return point
 
 
+BRACKET_FRAME = ("frame", "horizontal")
+"""The bracket's declarations of how it is drawn (module docstring)."""
+
+
+def _bracket_angle(raw: Any, where: str) -> float:
+    """The rotation (rad) of the bracket's drawing from the machine's frame, from its
+    declaration: ``frame: machine`` (0) or ``horizontal`` (the angle of its two points)."""
+    given = raw.get("bracket") if isinstance(raw, dict) else None
+    given = given if isinstance(given, dict) else {}
+    frame, horizontal = given.get("frame"), given.get("horizontal")
+    if (frame is None) == (horizontal is None):
+        raise ParameterError(
+            f"{where}.bracket: say how it is drawn, in one way: frame: machine (x forward, y up "
+            "as the machine stands) or horizontal: [[x, y], [x, y]] (two points on a "
+            "horizontal line); its rotation sets the joint zeros and gravity"
+        )
+    if frame is not None:
+        if frame != "machine":
+            raise ParameterError(f"{where}.bracket.frame: must be 'machine', got {frame!r}"[:120])
+        return 0.0
+    if not isinstance(horizontal, list) or len(horizontal) != 2:
+        raise ParameterError(f"{where}.bracket.horizontal: must be two points [[x, y], [x, y]]")
+    first, second = (_point(p, f"{where}.bracket.horizontal[{i}]") for i, p in enumerate(horizontal))
+    if np.hypot(*(second - first)) < 1e-9:
+        raise ParameterError(f"{where}.bracket.horizontal: its two points coincide")
+    return _angle(second - first)
+
+
 class _Body:
     """A body's points in the paper's frame of it: origin at its joint, x towards the next."""
 
     def __init__(
-        self, points: dict[str, np.ndarray], names: tuple[str, ...], where: str, rotate: bool = True
+        self,
+        points: dict[str, np.ndarray],
+        names: tuple[str, ...],
+        where: str,
+        angle: float | None = None,
     ) -> None:
+        """``angle`` (rad) is the frame's rotation on the drawing where it is not the chord's
+        from the joint to the next (the bracket's and the swing's, declared)."""
         joint, after = points[names[0]], points[names[1]]
         chord = after - joint
         self.length = float(np.hypot(*chord))
         if self.length < 1e-6:
             raise ParameterError(f"{where}.{names[1]}: coincides with {names[0]}")
-        self.joint, self.angle = joint, (_angle(chord) if rotate else 0.0)
+        self.joint, self.angle = joint, (_angle(chord) if angle is None else angle)
         self.local = {n: self.to_local(p) for n, p in points.items()}
 
     def to_local(self, point: np.ndarray) -> np.ndarray:
@@ -167,10 +209,13 @@ class _Body:
         return float(np.hypot(*v)), _angle(v)
 
 
-def _geometry(bodies: dict[str, dict[str, np.ndarray]], where: str) -> dict[str, Any]:
-    """The paper's chain, cylinder triangles and drawing of the bodies' points."""
-    swing = _Body(bodies["swing"], ("axis", "H1"), f"{where}.swing", rotate=False)
-    bracket = _Body(bodies["bracket"], ("swing_pin", "boom_pin"), f"{where}.bracket", rotate=False)
+def _geometry(
+    bodies: dict[str, dict[str, np.ndarray]], tilt: float, where: str
+) -> dict[str, Any]:
+    """The paper's chain, cylinder triangles and drawing of the bodies' points, the bracket's
+    drawing rotated by ``tilt`` (rad) from the machine's frame."""
+    swing = _Body(bodies["swing"], ("axis", "H1"), f"{where}.swing", angle=0.0)
+    bracket = _Body(bodies["bracket"], ("swing_pin", "boom_pin"), f"{where}.bracket", angle=tilt)
     boom = _Body(bodies["boom"], BODIES["boom"], f"{where}.boom")
     stick = _Body(bodies["stick"], BODIES["stick"], f"{where}.stick")
     bucket = _Body(bodies["bucket"], BODIES["bucket"], f"{where}.bucket")
@@ -272,7 +317,7 @@ def pins_to_paper(raw: dict[str, Any], where: str = "pins") -> dict[str, Any]:
     if "pins" not in raw:
         raise ParameterError("pins: missing key (a pin file's coordinates)")
     bodies = _points(raw["pins"], where)
-    geometry = _geometry(bodies, where)
+    geometry = _geometry(bodies, _bracket_angle(raw["pins"], where), where)
     out: dict[str, Any] = {"schema": PAPER_SCHEMA}
     for key, value in raw.items():
         if key in _GEOMETRY:
@@ -368,6 +413,7 @@ def paper_to_pins(
             for body, pts in points.items()
         },
     }
+    out["pins"]["bracket"] = {"frame": "machine", **out["pins"]["bracket"]}
     for key, value in raw.items():
         if key in ("schema", *_GEOMETRY):
             continue
