@@ -91,6 +91,23 @@ def envelope(args: argparse.Namespace, outputs: Outputs) -> Failures:
     return write_text(outputs, args, envelope_report(result, model.payload_mass, args.format))
 
 
+def _ranges_arguments(parser: argparse.ArgumentParser) -> None:
+    options.params(parser)
+    options.formats(parser, "table", "json")
+    options.output(parser)
+
+
+def ranges(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    from excavator.analysis.ranges import working_ranges
+    from excavator.io.reports import ranges_report
+    from excavator.machine.parameters import load_parameters
+
+    params = load_parameters(args.params)
+    return write_text(
+        outputs, args, ranges_report(working_ranges(params), params.path.name, args.format)
+    )
+
+
 def _lift_chart_arguments(parser: argparse.ArgumentParser) -> None:
     options.params(parser)
     options.formats(parser, "table", "json", "markdown", "csv")
@@ -212,6 +229,18 @@ ENVELOPE = Command(
     size=_envelope_size,
 )
 
+RANGES = Command(
+    "ranges",
+    "working ranges: reach, reach at ground level, digging depth, dump height",
+    _ranges_arguments,
+    ranges,
+    (
+        "excavator ranges",
+        "excavator ranges --format json",
+    ),
+    machine=False,
+)
+
 LIFT_CHART = Command(
     "lift-chart",
     "rated lift charts by ISO 10567: tipping and hydraulics",
@@ -239,6 +268,7 @@ SLEW = Command(
 COMMANDS = (
     DIGGING_FORCES,
     ENVELOPE,
+    RANGES,
     LIFT_CHART,
     SLEW,
 )

@@ -15,6 +15,7 @@ if TYPE_CHECKING:
 
     from excavator.analysis.digging import DiggingForces
     from excavator.analysis.envelope import EnvelopeExtremes
+    from excavator.analysis.ranges import WorkingRanges
     from excavator.dynamics.model import ExcavatorModel
     from excavator.io.tables import SimulationTotals
     from excavator.machine.parameters import Parameters
@@ -40,6 +41,36 @@ __all__ = [
 
 def _json(record: Any) -> str:
     return json.dumps(record, indent=1) + "\n"
+
+
+def ranges_report(ranges: WorkingRanges, name: str, fmt: str) -> str:
+    """``excavator ranges``: the working ranges and the poses that reach them."""
+    import numpy as np
+
+    from excavator.analysis.ranges import RANGE_NAMES
+
+    values = {key: getattr(ranges, key) for key in RANGE_NAMES}
+    if fmt == "json":
+        return _json(
+            {
+                "file": name,
+                "from": ranges.origin,
+                "ground_m": ranges.ground,
+                **{f"{key}_m": value for key, value in values.items()},
+                "poses_deg": {k: np.degrees(q).round(3).tolist() for k, q in ranges.poses.items()},
+            }
+        )
+    lines = [
+        f"Working ranges of {name} within its joint limits: the tooth tip in the side view; "
+        f"distances from the {ranges.origin}, the ground {-ranges.ground:.3f} m below the boom "
+        "foot",
+        "",
+        f"{'':30}  {'[m]':>6}  {'boom [deg]':>10}  {'stick [deg]':>11}  {'bucket [deg]':>12}",
+    ]
+    for key, title in RANGE_NAMES.items():
+        q = np.degrees(ranges.poses[key])
+        lines.append(f"{title:30}  {values[key]:6.3f}  {q[1]:10.1f}  {q[2]:11.1f}  {q[3]:12.1f}")
+    return "\n".join(lines) + "\n"
 
 
 def digging_report(params: Parameters, forces: DiggingForces, fmt: str) -> str:

@@ -60,6 +60,7 @@ JOINT_NAMES = ("swing", "boom", "stick", "bucket")
     _POINT,
     _BOX,
     _NONNEGATIVE,
+    _HEIGHT,
 ) = (
     "length",
     "angle",
@@ -73,8 +74,10 @@ JOINT_NAMES = ("swing", "boom", "stick", "bucket")
     "point",
     "box",
     "non-negative",
+    "height",
 )
 _UNITS = {
+    _HEIGHT: "m",
     _LENGTH: "m",
     _ANGLE: "deg",
     _MASS: "kg",
@@ -112,6 +115,7 @@ RANGES = {
     _POINT: 100.0,
     _BOX: 100.0,
     _NONNEGATIVE: 1e6,
+    _HEIGHT: 100.0,
 }
 """Largest magnitude of a value of each kind, in the file's units: lengths 100 m, angles
 360 deg, masses 10^6 kg, diameters 10^5 mm (100 m), pressures 10^4 MPa, inertia entries
@@ -172,6 +176,7 @@ _SCHEMA: dict[str, Any] = {
     "soil": {"density": (_POSITIVE, "kg/m^3")},
     "limits": dict.fromkeys(JOINT_NAMES, _LIMITS),
     "drawing": _fields(_ANGLE, "swing_H1"),
+    "ground": _HEIGHT,
 }
 _VOLUMES = {name: (_POSITIVE, "cm^3") for name in ("dead_A", "dead_B", "hose_A", "hose_B")}
 _EDGES = {
@@ -243,11 +248,13 @@ _SCHEMA["linkage_masses"] = {
     "link_B2H4": _LINKAGE_LINK,
     **dict.fromkeys(JOINT_NAMES, _LINKAGE_CYLINDER),
 }
-OPTIONAL_SECTIONS = ("hydraulics", "whole_machine", "linkage_masses")
+OPTIONAL_SECTIONS = ("hydraulics", "whole_machine", "linkage_masses", "ground")
 """Sections a parameter file may leave out: ``hydraulics``, the circuit that only
 ``--actuation hydraulic`` needs, and ``whole_machine``, the undercarriage, blade, house,
 counterweight and operator that tipping and the stability margin need, and
-``linkage_masses``, the six-bar links' and the cylinders' masses of ``--linkage-masses``."""
+``linkage_masses``, the six-bar links' and the cylinders' masses of ``--linkage-masses``, and
+``ground``, the ground's height relative to the boom foot pin (m, negative below it), which
+the working ranges need where there is no ``whole_machine`` to place it."""
 
 
 @dataclass(frozen=True, repr=False)
@@ -291,6 +298,7 @@ class Parameters:
     ground), box sizes ``[x, y, z]`` in m; or None. ``linkage_masses`` are the six-bar links'
     and the cylinders' barrels' and rods' masses (kg), centres of mass (m, along each part
     from its pin) and inertias (kg m^2, across its axis), ``excavator.dynamics.linkage``; or
+    None. ``ground`` is the ground's height relative to the boom foot pin, point 1 (m); or
     None.
     """
 
@@ -309,6 +317,7 @@ class Parameters:
     hydraulics: dict[str, Any] | None = None
     whole_machine: dict[str, Any] | None = None
     linkage_masses: dict[str, Any] | None = None
+    ground: float | None = None
 
     def __repr__(self) -> str:
         optional = [s for s in OPTIONAL_SECTIONS if getattr(self, s) is not None]
@@ -411,6 +420,7 @@ def _build(path: Path, raw: dict[str, Any]) -> Parameters:
         hydraulics=values.get("hydraulics"),
         whole_machine=values.get("whole_machine"),
         linkage_masses=values.get("linkage_masses"),
+        ground=values.get("ground"),
     )
 
 
@@ -509,6 +519,8 @@ def _convert(kind: str, raw: Any, where: str, unit: str = "") -> Any:
         if value not in (1.0, -1.0):
             raise ParameterError(f"{where}: must be +1 or -1, got {raw}")
         return int(value)
+    if kind == _HEIGHT:
+        return value
     if kind == _NONNEGATIVE:
         if value < 0:
             raise ParameterError(f"{where}: must not be negative, got {raw}")

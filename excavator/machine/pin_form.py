@@ -171,7 +171,9 @@ def _bracket_angle(raw: Any, where: str) -> float:
         return 0.0
     if not isinstance(horizontal, list) or len(horizontal) != 2:
         raise ParameterError(f"{where}.bracket.horizontal: must be two points [[x, y], [x, y]]")
-    first, second = (_point(p, f"{where}.bracket.horizontal[{i}]") for i, p in enumerate(horizontal))
+    first, second = (
+        _point(p, f"{where}.bracket.horizontal[{i}]") for i, p in enumerate(horizontal)
+    )
     if np.hypot(*(second - first)) < 1e-9:
         raise ParameterError(f"{where}.bracket.horizontal: its two points coincide")
     return _angle(second - first)
@@ -209,9 +211,7 @@ class _Body:
         return float(np.hypot(*v)), _angle(v)
 
 
-def _geometry(
-    bodies: dict[str, dict[str, np.ndarray]], tilt: float, where: str
-) -> dict[str, Any]:
+def _geometry(bodies: dict[str, dict[str, np.ndarray]], tilt: float, where: str) -> dict[str, Any]:
     """The paper's chain, cylinder triangles and drawing of the bodies' points, the bracket's
     drawing rotated by ``tilt`` (rad) from the machine's frame."""
     swing = _Body(bodies["swing"], ("axis", "H1"), f"{where}.swing", angle=0.0)
