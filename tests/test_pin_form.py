@@ -177,6 +177,18 @@ BAD_PINS = [
         "pins.bracket: say how it is drawn, in one way",
     ),
     (lambda r: r["pins"]["bracket"].update(frame="cad"), "pins.bracket.frame: must be 'machine'"),
+    (
+        lambda r: r["links"]["boom"].update(
+            gyration={"value": [0.1, 0.1, 0.5], "unit": "m", "symbol": "k"}
+        ),
+        "links.boom.gyration: radii [0.1, 0.1, 0.5] m make no body",
+    ),
+    (
+        lambda r: r["links"]["boom"].update(
+            gyration={"value": [0.2, -0.6, 0.6], "unit": "m", "symbol": "k"}
+        ),
+        "links.boom.gyration: every radius must be positive",
+    ),
 ]
 
 

@@ -134,6 +134,30 @@ def payload(args: argparse.Namespace, outputs: Outputs) -> Failures:
     return write_text(outputs, args, payload_report(load, args.format))
 
 
+def _machines_arguments(parser: argparse.ArgumentParser) -> None:
+    options.formats(parser, "table", "json")
+    options.output(parser)
+
+
+def machines(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    from excavator.io.reports import machines_report
+    from excavator.machine.catalogue import MACHINES
+
+    return write_text(outputs, args, machines_report(MACHINES, args.format))
+
+
+MACHINES = Command(
+    "machines",
+    "the shipped machines by name, their sources and what each lacks",
+    _machines_arguments,
+    machines,
+    (
+        "excavator machines",
+        "excavator forces --machine paper --samples 5",
+    ),
+    machine=False,
+)
+
 URDF = Command(
     "urdf",
     "the URDF used for the forces",
@@ -193,6 +217,7 @@ PAYLOAD = Command(
 )
 
 COMMANDS = (
+    MACHINES,
     URDF,
     MJCF,
     CONVERT,

@@ -143,9 +143,28 @@ samples, repeats = whole(2), whole(1, 1000)
 
 
 def params(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
+    """``--params FILE`` or ``--machine NAME`` (a shipped one), one or the other."""
+    machine = parser.add_mutually_exclusive_group()
+    machine.add_argument(
         "--params", metavar="FILE", type=Path, help="parameter file (default: the paper's machine)"
     )
+    machine.add_argument(
+        "--machine",
+        metavar="NAME",
+        dest="params",
+        type=shipped_machine,
+        help="a shipped machine by name, instead of --params (excavator machines lists them)",
+    )
+
+
+def shipped_machine(text: str) -> Path:
+    from excavator.errors import ExcavatorError
+    from excavator.machine.catalogue import machine_file
+
+    try:
+        return machine_file(text)
+    except ExcavatorError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
 
 
 def output(parser: argparse.ArgumentParser) -> None:

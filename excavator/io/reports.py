@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
 
 from excavator.hydraulics.cylinders import CYLINDERS
@@ -18,6 +18,7 @@ if TYPE_CHECKING:
     from excavator.analysis.ranges import WorkingRanges
     from excavator.dynamics.model import ExcavatorModel
     from excavator.io.tables import SimulationTotals
+    from excavator.machine.catalogue import ShippedMachine
     from excavator.machine.parameters import Parameters
     from excavator.machine.payload import BucketLoad
 
@@ -41,6 +42,33 @@ __all__ = [
 
 def _json(record: Any) -> str:
     return json.dumps(record, indent=1) + "\n"
+
+
+def machines_report(machines: Sequence[ShippedMachine], fmt: str) -> str:
+    """``excavator machines``: each shipped machine, its files, source and what it lacks."""
+    if fmt == "json":
+        return _json(
+            [
+                {
+                    "name": m.name,
+                    "files": list(m.files),
+                    "summary": m.summary,
+                    "source": m.source,
+                    "lacks": m.lacks,
+                }
+                for m in machines
+            ]
+        )
+    lines = ["Shipped machines (--machine NAME; the first is the default)"]
+    for m in machines:
+        lines += [
+            "",
+            f"{m.name}: {m.summary}",
+            f"Files: {', '.join(m.files)} (in urdf/).",
+            f"Source: {m.source}.",
+            f"Lacks: {m.lacks}.",
+        ]
+    return "\n".join(lines) + "\n"
 
 
 def ranges_report(ranges: WorkingRanges, name: str, fmt: str) -> str:

@@ -303,12 +303,28 @@ def _link_mass(link: str, raw: Any, frame: _Body, where: str) -> Any:
             raise ParameterError(
                 f"{where}.gyration: must be three radii [kx, ky, kz] in m, with the link's mass"
             )
+        _check_gyration(radii, f"{where}.gyration")
         out["inertia"] = _leaf(
             [float(mass) * float(k) ** 2 for k in radii] + [0.0, 0.0, 0.0],
             "kg m^2",
             f"I ({link}, from radii of gyration)",
         )
     return out
+
+
+def _check_gyration(radii: list[Any], where: str) -> None:
+    """Radii of gyration that make a body: positive numbers whose squares (the principal
+    moments over the mass) meet the triangle inequality, named as the user wrote them."""
+    if not all(isinstance(k, (int, float)) and not isinstance(k, bool) for k in radii):
+        raise ParameterError(f"{where}: must be three numbers [kx, ky, kz] in m")
+    if not all(0 < k <= 100 for k in radii):
+        raise ParameterError(f"{where}: every radius must be positive, at most 100 m")
+    squares = sorted(float(k) ** 2 for k in radii)
+    if squares[0] + squares[1] < squares[2] * (1 - 1e-12):
+        raise ParameterError(
+            f"{where}: radii {[float(k) for k in radii]} m make no body: the squares of the two "
+            "smaller must add up to at least the largest's (the triangle inequality)"
+        )
 
 
 def pins_to_paper(raw: dict[str, Any], where: str = "pins") -> dict[str, Any]:

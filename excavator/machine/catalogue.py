@@ -1,0 +1,64 @@
+"""The machines that ship with the package, by name: ``--machine NAME`` and ``excavator
+machines``.
+
+Each is a parameter file beside the xacro (``urdf/``), with where its numbers come from and
+what its source does not give (which the file then labels an assumption or leaves out).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from excavator.errors import ExcavatorError
+from excavator.machine.parameters import urdf_dir
+
+__all__ = ["DEFAULT_MACHINE", "MACHINES", "ShippedMachine", "machine_file"]
+
+
+@dataclass(frozen=True)
+class ShippedMachine:
+    """A shipped machine: its ``name``, its parameter ``files`` in ``urdf/`` (the first is
+    what ``--machine`` loads), what it is, its ``source`` and what that source ``lacks``."""
+
+    name: str
+    files: tuple[str, ...]
+    summary: str
+    source: str
+    lacks: str
+
+    @property
+    def path(self) -> Path:
+        return urdf_dir() / self.files[0]
+
+
+MACHINES = (
+    ShippedMachine(
+        "paper",
+        ("mini_excavator.yaml", "mini_excavator_pins.yaml"),
+        "the mini hydraulic excavator of the paper, in its paper form and its pin form",
+        "Dynamic modelling of the manipulator of a mini-hydraulic excavator in load condition: "
+        "Tables 1 and 2 (geometry, masses, inertias), the section LOAD ON THE BUCKET",
+        "the relief pressure, joint limits, hydraulic circuit and whole machine: each value a "
+        "labelled assumption of the file, with its reason or source",
+    ),
+)
+"""Every shipped machine; the first is the default."""
+
+DEFAULT_MACHINE = MACHINES[0].name
+
+
+def machine_file(name: str) -> Path:
+    """The parameter file of the shipped machine ``name``; an unknown name is one line with
+    the nearest names."""
+    for machine in MACHINES:
+        if machine.name == name:
+            return machine.path
+    import difflib
+
+    names = [m.name for m in MACHINES]
+    near = difflib.get_close_matches(name, names, n=3, cutoff=0.6)
+    hint = f"; did you mean {' or '.join(near)}?" if near else ""
+    raise ExcavatorError(
+        f"unknown machine {name[:40]!r}{hint} (excavator machines lists them: {', '.join(names)})"
+    )
