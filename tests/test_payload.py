@@ -1,8 +1,11 @@
 """The bucket load of the section LOAD ON THE BUCKET against the paper's own numbers."""
 
+import json
+
 import pytest
 
 import excavator
+from excavator.cli import main
 
 
 def test_sae_j296_heaped_load_is_the_papers(params):
@@ -78,3 +81,52 @@ def test_the_payload_alone_is_the_difference_of_two_machines(params, rng):
     assert np.abs(alone - difference).max() <= 1e-9 * np.abs(difference).max()
     unit = inverse_dynamics(empty.payload_alone(1.0), q, qd, qdd)
     assert np.abs(50.0 * unit - alone).max() <= 1e-12 * np.abs(alone).max()
+
+
+def _without(edited_params, *sections):
+    return edited_params(lambda raw: [raw.pop(section) for section in sections])
+
+
+def test_a_file_without_a_bucket_defaults_to_no_payload_and_takes_a_mass(capsys, edited_params):
+    path = _without(edited_params, "bucket")
+    assert main(["forces", "--params", str(path), "--samples", "3"]) == 0
+    assert "payload 0.00 kg" in capsys.readouterr().out
+    assert main(["forces", "--params", str(path), "--samples", "3", "--payload-mass", "50"]) == 0
+    assert "payload 50.00 kg" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    ("sections", "argv", "message"),
+    [
+        (
+            ("bucket",),
+            ["forces", "--payload", "sae"],
+            "a rated load (sae) needs the bucket section",
+        ),
+        (("bucket",), ["payload"], "needs the bucket section (P_area, W_f, W_r, L_b)"),
+        (
+            ("bucket",),
+            ["cycle"],
+            "the cycle (the cut's width, the bucket's capacity) needs the bucket",
+        ),
+        (
+            ("soil",),
+            ["forces"],
+            "a rated load needs the soil's density: the file has no soil section",
+        ),
+    ],
+)
+def test_a_missing_optional_section_is_named_in_one_line(
+    capsys, edited_params, sections, argv, message
+):
+    path = _without(edited_params, *sections)
+    assert main([*argv, "--params", str(path)]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1 and message in err, err
+
+
+def test_without_soil_a_given_density_makes_the_rated_load(capsys, edited_params, params):
+    path = _without(edited_params, "soil")
+    argv = ["payload", "--params", str(path), "--soil-density", str(params.soil_density)]
+    assert main([*argv, "--format", "json"]) == 0
+    assert json.loads(capsys.readouterr().out)["mass"] == pytest.approx(86.78, abs=5e-3)  # paper

@@ -21,7 +21,9 @@
   <xacro:property name="l_12" value="${chain['l_12']['value']}"/>
   <xacro:property name="l_23" value="${chain['l_23']['value']}"/>
   <xacro:property name="l_34" value="${chain['l_34']['value']}"/>
-  <xacro:property name="W_f" value="${p['bucket']['W_f']['value']}"/>
+  <!-- The bucket's drawn width: its W_f, or, for a file without a bucket section, 0.8 l_34
+       (a picture only: visuals carry no mass). -->
+  <xacro:property name="W_f" value="${p['bucket']['W_f']['value'] if 'bucket' in p else 0.8 * l_34}"/>
 
   <material name="machine_yellow"><color rgba="0.96 0.69 0.05 1"/></material>
   <material name="steel"><color rgba="0.25 0.25 0.27 1"/></material>

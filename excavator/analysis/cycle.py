@@ -46,6 +46,7 @@ from excavator.hydraulics.forces import cylinder_forces, extension_rates
 from excavator.kinematics.frames import bucket_point_jacobian, tip_jacobian
 from excavator.kinematics.inverse import inverse_pose
 from excavator.kinematics.rates import pose_rates
+from excavator.machine.parameters import require_bucket
 from excavator.machine.payload import bucket_load
 from excavator.machine.soils import Soil
 
@@ -196,6 +197,7 @@ def dig_cycle(
             f"{model.params.path.name} has no whole_machine section: the cycle needs the "
             "ground under the machine and the house's slew"
         )
+    require_bucket(model.params, "the cycle (the cut's width, the bucket's capacity)")
     if not (math.isfinite(dt) and dt > 0):
         raise ExcavatorError(f"dt must be a positive number of s, got {dt}")
     samples = sum(max(2, round(d / dt)) for d in spec.durations) + 1
@@ -242,7 +244,7 @@ def _soil(
     params = model.params
     assert params.whole_machine is not None
     ground = -params.whole_machine["swing_pin"][1]
-    width = params.bucket["W_f"]
+    width = require_bucket(params, "the cycle")["W_f"]
     digging = np.isin(phase, [PHASES.index(p) for p in ("penetrate", "drag", "curl")])
     depth = np.where(digging, np.maximum(ground - x[:, 1], 0.0), 0.0)
     rake = np.clip(np.arctan2(-np.sin(x[:, 2]), -np.cos(x[:, 2])), *RAKE_LIMITS)

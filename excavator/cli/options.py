@@ -189,8 +189,9 @@ def machine_options() -> Parser:
     load.add_argument(
         "--payload",
         choices=PAYLOADS,
-        default="sae",
-        help="bucket load: SAE J296 or CECE heaped soil, or none (default: sae)",
+        default="rated",
+        help="bucket load: SAE J296 or CECE heaped soil, or none (default: sae where the file "
+        "has a bucket section, else none)",
     )
     load.add_argument(
         "--payload-mass",
@@ -297,7 +298,10 @@ def colour(parser: argparse.ArgumentParser) -> None:
 def params_and_payload(parser: argparse.ArgumentParser) -> None:
     params(parser)
     parser.add_argument(
-        "--payload", choices=PAYLOADS, default="sae", help="bucket load (default: sae)"
+        "--payload",
+        choices=PAYLOADS,
+        default="rated",
+        help="bucket load (default: sae where the file has a bucket section, else none)",
     )
 
 

@@ -108,12 +108,13 @@ class ExcavatorModel:
 
 def load_model(
     params: str | Path | Parameters | None = None,
-    payload: str | float = "sae",
+    payload: str | float = "rated",
     soil_density: float | None = None,
 ) -> ExcavatorModel:
     """Build the machine of a parameter file (default: the paper's) with its payload.
 
-    ``payload`` is "sae" (SAE J296 heaped load, the default), "cece", "none", or a mass in kg;
+    ``payload`` is "rated" (the default: SAE J296's heaped load where the file has a bucket
+    section, else none), "sae", "cece", "none", or a mass in kg;
     ``soil_density`` (kg/m^3) overrides the file's. Raises ExcavatorError (ParameterError for
     a bad file) with a one-line reason.
     """

@@ -37,6 +37,7 @@ __all__ = [
     "default_parameter_file",
     "inertia_tensor",
     "load_parameters",
+    "require_bucket",
     "urdf_dir",
 ]
 
@@ -248,13 +249,15 @@ _SCHEMA["linkage_masses"] = {
     "link_B2H4": _LINKAGE_LINK,
     **dict.fromkeys(JOINT_NAMES, _LINKAGE_CYLINDER),
 }
-OPTIONAL_SECTIONS = ("hydraulics", "whole_machine", "linkage_masses", "ground")
+OPTIONAL_SECTIONS = ("hydraulics", "whole_machine", "linkage_masses", "ground", "bucket", "soil")
 """Sections a parameter file may leave out: ``hydraulics``, the circuit that only
 ``--actuation hydraulic`` needs, and ``whole_machine``, the undercarriage, blade, house,
 counterweight and operator that tipping and the stability margin need, and
 ``linkage_masses``, the six-bar links' and the cylinders' masses of ``--linkage-masses``, and
 ``ground``, the ground's height relative to the boom foot pin (m, negative below it), which
-the working ranges need where there is no ``whole_machine`` to place it."""
+the working ranges need where there is no ``whole_machine`` to place it, and ``bucket`` and
+``soil``, the bucket's section and the soil's density that a rated (heaped) load and the dig
+cycle need; without a bucket the default payload is none."""
 
 
 @dataclass(frozen=True, repr=False)
@@ -308,8 +311,8 @@ class Parameters:
     chain: dict[str, float]
     links: dict[str, Link]
     cylinders: dict[str, dict[str, float]]
-    bucket: dict[str, float]
-    soil_density: float
+    bucket: dict[str, float] | None
+    soil_density: float | None
     relief_pressure: float
     toggle_threshold: float
     limits: dict[str, tuple[float, float]]
@@ -320,7 +323,7 @@ class Parameters:
     ground: float | None = None
 
     def __repr__(self) -> str:
-        optional = [s for s in OPTIONAL_SECTIONS if getattr(self, s) is not None]
+        optional = [s for s in OPTIONAL_SECTIONS[:4] if getattr(self, s) is not None]
         extra = f", with {', '.join(optional)}" if optional else ""
         return f"Parameters({self.path.name}{extra})"
 
@@ -333,6 +336,16 @@ class Parameters:
     def upper_limits(self) -> np.ndarray:
         """Upper joint limits theta1..theta4 (rad), an assumption of the parameter file."""
         return np.array([self.limits[j][1] for j in JOINT_NAMES])
+
+
+def require_bucket(params: Parameters, what: str) -> dict[str, float]:
+    """The bucket section of ``params``, which ``what`` needs; one line where it is absent."""
+    if params.bucket is None:
+        raise ParameterError(
+            f"{params.path.name}: {what} needs the bucket section (P_area, W_f, W_r, L_b), "
+            "which the file leaves out"
+        )
+    return params.bucket
 
 
 def urdf_dir() -> Path:
@@ -411,8 +424,8 @@ def _build(path: Path, raw: dict[str, Any]) -> Parameters:
         chain=values["chain"],
         links=links,
         cylinders=values["cylinders"],
-        bucket=values["bucket"],
-        soil_density=values["soil"]["density"],
+        bucket=values.get("bucket"),
+        soil_density=values["soil"]["density"] if "soil" in values else None,
         relief_pressure=values["circuit"]["relief_pressure"],
         toggle_threshold=values["circuit"]["toggle_threshold"],
         limits=values["limits"],

@@ -10,7 +10,7 @@ import math
 from dataclasses import asdict, dataclass
 
 from excavator.errors import ExcavatorError
-from excavator.machine.parameters import Parameters
+from excavator.machine.parameters import Parameters, require_bucket
 
 __all__ = [
     "MAX_PAYLOAD",
@@ -64,18 +64,28 @@ def bucket_load(
 
     ``soil_density`` (kg/m^3) defaults to the parameter file's (sandy loam, 1200).
     """
+    bucket = require_bucket(params, f"a rated load ({standard})")
     rho = params.soil_density if soil_density is None else soil_density
+    if rho is None:
+        raise ExcavatorError(
+            f"{params.path.name}: a rated load needs the soil's density: the file has no soil "
+            "section; give --soil-density KG_M3"
+        )
     if not (math.isfinite(rho) and rho > 0):
         raise ExcavatorError(f"soil density must be a positive number of kg/m^3, got {rho}")
-    vs = struck_volume(params.bucket)
-    ve = excess_volume(params.bucket, standard)
+    vs = struck_volume(bucket)
+    ve = excess_volume(bucket, standard)
     return BucketLoad(standard, vs, ve, vs + ve, rho, rho * (vs + ve))
 
 
 def resolve_payload(
-    params: Parameters, payload: str | float = "sae", soil_density: float | None = None
+    params: Parameters, payload: str | float = "rated", soil_density: float | None = None
 ) -> float:
-    """The payload mass (kg) for ``payload``: "sae", "cece", "none", or a mass in kg."""
+    """The payload mass (kg) for ``payload``: "sae", "cece", "none", a mass in kg, or
+    "rated" (the default): SAE J296's heaped load where the file has a bucket section, else
+    none."""
+    if payload == "rated":
+        payload = "sae" if params.bucket is not None else "none"
     if isinstance(payload, str):
         if payload == "none":
             return 0.0

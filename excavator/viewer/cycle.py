@@ -16,6 +16,7 @@ import numpy as np
 from excavator.analysis.cycle import Cycle, CycleSpec
 from excavator.dynamics.model import ExcavatorModel
 from excavator.kinematics.frames import WORLD_FROM_PAPER, link_poses
+from excavator.machine.parameters import require_bucket
 from excavator.viewer.scene import Scene, Solid, along, build_scene
 
 __all__ = ["CYCLE_LEGEND", "FORCE_SCALE", "cycle_scene"]
@@ -56,7 +57,7 @@ def _soil(model: ExcavatorModel, spec: CycleSpec, n: int) -> list[Solid]:
     ground, x0 = -w["swing_pin"][1], w["swing_pin"][0]
     keys = spec.keyframes(ground, x0)
     near, far = keys[3, 0], keys[2, 0]  # the cut runs from far to near (frame I x)
-    half = model.params.bucket["W_f"] / 2
+    half = require_bucket(model.params, "the cycle's scene")["W_f"] / 2
     boxes = {  # name: (x from, x to, lateral from, lateral to, top, bottom) in the world
         "before": (near - 2.0, near, -_SOIL_SPAN / 2, _SOIL_SPAN / 2, ground, ground - _SOIL_DEPTH),
         "beyond": (far, far + 2.0, -_SOIL_SPAN / 2, _SOIL_SPAN / 2, ground, ground - _SOIL_DEPTH),
@@ -89,7 +90,8 @@ def _arrow(model: ExcavatorModel, cycle: Cycle) -> Solid:
     size = np.linalg.norm(force, axis=1)
     direction = np.where(size[:, None] > 0, force, [[0.0, 0.0, -1.0]])
     length = np.maximum(FORCE_SCALE * size / 1e3, 1e-6)
-    tip = tip + np.array([0.0, -model.params.bucket["W_f"] / 2 - 0.05, 0.0])  # beside it
+    width = require_bucket(model.params, "the cycle's scene")["W_f"]
+    tip = tip + np.array([0.0, -width / 2 - 0.05, 0.0])  # beside it
     scales = np.ones((len(size), 3))
     scales[:, 1] = length  # the unit cylinder's axis is y
     return Solid(
