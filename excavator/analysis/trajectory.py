@@ -195,9 +195,20 @@ def trajectory_pieces(
                 linkage_masses,
             )
         except SampleError as error:
-            raise ExcavatorError(
-                f"{trajectory.path}: line {trajectory.line(error.sample + start)}: {error.reason}"
-            ) from None
+            where = _where(trajectory, times, error.sample + start, error.reason)
+            raise ExcavatorError(where) from None
+
+
+def _where(trajectory: TrajectoryFile, times: np.ndarray, sample: int, reason: str) -> str:
+    """The one line of a sample that fails: the file's line where the sample is a row, else
+    the time between two rows of the spline's and the line of the row before it."""
+    if len(times) == len(trajectory.t) and np.array_equal(times, trajectory.t):
+        return f"{trajectory.path}: line {trajectory.line(sample)}: {reason}"
+    row = max(int(np.searchsorted(trajectory.t, times[sample], side="right")) - 1, 0)
+    return (
+        f"{trajectory.path}: at t = {times[sample]:.4g} s, between line "
+        f"{trajectory.line(row)} and the next (the spline through the rows): {reason}"
+    )
 
 
 def _piece(

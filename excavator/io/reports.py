@@ -96,7 +96,7 @@ def ranges_report(ranges: WorkingRanges, name: str, fmt: str) -> str:
         f"{'':30}  {'[m]':>6}  {'boom [deg]':>10}  {'stick [deg]':>11}  {'bucket [deg]':>12}",
     ]
     for key, title in RANGE_NAMES.items():
-        q = np.degrees(ranges.poses[key])
+        q = np.round(np.degrees(ranges.poses[key]), 1) + 0.0  # + 0.0: no "-0.0"
         lines.append(f"{title:30}  {values[key]:6.3f}  {q[1]:10.1f}  {q[2]:11.1f}  {q[3]:12.1f}")
     return "\n".join(lines) + "\n"
 
