@@ -2,7 +2,7 @@
 where they land, and its time against the time budget.
 
 A command whose size a user sets (``forces --samples``, ``envelope --grid``, ``simulate
---duration``) names that knob as a ``Size``. Where the run is larger than the knob's
+--duration``) names that knob as a ``Size`` (``registry``). Where the run is larger than the knob's
 ``small``, two pilot runs of the command itself, at the knob's ``pilot`` values and with every
 output counted instead of written, measure on this machine the bytes of each output and the
 seconds per unit of work. Both are linear in the work's units (samples, poses, steps), so the
@@ -23,7 +23,7 @@ import math
 import time
 import warnings
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import partial
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any, BinaryIO, cast
@@ -32,45 +32,11 @@ from excavator.errors import ExcavatorError
 from excavator.io.output import Outputs
 
 if TYPE_CHECKING:
-    from excavator.cli.registry import Command
+    from excavator.cli.registry import Command, Size
 
-__all__ = ["Estimate", "Size", "check", "estimate", "pilot"]
+__all__ = ["Estimate", "check", "estimate", "pilot"]
 
 _FORMATS = {"table": "table", "csv": "CSV", "json": "JSON", "markdown": "Markdown table"}
-
-
-@dataclass(frozen=True)
-class Size:
-    """A command's size knob: the option a user shrinks, its value and the work it makes.
-
-    ``units(value)`` is the work (``unit``: samples, poses, steps) at a value of the knob;
-    ``pilot`` are two small values whose runs measure bytes and seconds per unit; at or below
-    ``small`` units of work the run is known small and is not estimated. ``less`` is False
-    for a knob whose larger values are less work (``--dt``). ``pilot_args`` are set on the
-    pilots too (a trajectory's pilots run on the move); ``setting`` turns a pilot's value
-    into the option's (a list's first items); ``output(value)``, where given, is what the
-    outputs' size grows with, where not the work (a heat map grows with --grid, not its
-    cube); ``advice`` replaces "use OPTION VALUE or less" where no option shrinks the run.
-    ``rate`` (s, s per unit), where given, is a constant measured on the machine the docs
-    name, in place of pilots too long to run: the outputs are small."""
-
-    option: str
-    attribute: str
-    value: float
-    unit: str
-    units: Callable[[float], float]
-    pilot: tuple[float, float]
-    small: float
-    integer: bool = True
-    less: bool = True
-    pilot_args: dict[str, Any] = field(default_factory=dict)
-    setting: Callable[[float], Any] | None = None
-    output: Callable[[float], float] | None = None
-    advice: str | None = None
-    rate: tuple[float, float] | None = None
-
-    def is_small(self) -> bool:
-        return self.units(self.value) <= self.small
 
 
 @dataclass(frozen=True)

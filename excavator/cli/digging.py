@@ -14,7 +14,7 @@ from excavator.cli.registry import Command, Failures
 from excavator.errors import ExcavatorError
 
 if TYPE_CHECKING:
-    from excavator.cli.costs import Size
+    from excavator.cli.registry import Size
     from excavator.io.output import Outputs
 
 
@@ -107,7 +107,7 @@ def _cycle_arguments(parser: argparse.ArgumentParser) -> None:
 def _cycle_size(args: argparse.Namespace) -> Size:
     """--dt: the cycle's samples; a hydraulic cycle steps at HYDRAULIC_STEP at most."""
     from excavator.analysis.cycle import CycleSpec
-    from excavator.cli.costs import Size
+    from excavator.cli.registry import Size
 
     period = sum(CycleSpec().durations)
     return Size(

@@ -14,7 +14,7 @@ from excavator.cli.registry import Command, Failures
 from excavator.errors import ExcavatorError
 
 if TYPE_CHECKING:
-    from excavator.cli.costs import Size
+    from excavator.cli.registry import Size
     from excavator.io.output import Outputs
 
 
@@ -42,13 +42,13 @@ def digging_forces(args: argparse.Namespace, outputs: Outputs) -> Failures:
 
 
 def _digging_forces_size(args: argparse.Namespace) -> Size:
-    from excavator.cli.costs import Size
+    from excavator.cli.registry import Size
 
     return Size("--samples", "samples", args.samples, "samples", float, (11, 2011), 20_000)
 
 
 def _envelope_size(args: argparse.Namespace) -> Size:
-    from excavator.cli.costs import Size
+    from excavator.cli.registry import Size
 
     return Size("--grid", "grid", args.grid, "poses", _cube, (10, 60), 200**3, output=float)
 

@@ -13,7 +13,7 @@ from excavator.cli.registry import Command, Failures
 from excavator.errors import ExcavatorError
 
 if TYPE_CHECKING:
-    from excavator.cli.costs import Size
+    from excavator.cli.registry import Size
     from excavator.io.output import Outputs
 
 
@@ -74,7 +74,7 @@ def _synth_log_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _synth_log_size(args: argparse.Namespace) -> Size:
     """--payloads: one hydraulic cycle each."""
-    from excavator.cli.costs import Size
+    from excavator.cli.registry import Size
 
     payloads = args.payloads
     return Size(
@@ -347,7 +347,7 @@ docs/reference/performance.md on 2026-12-21."""
 
 
 def _evaluate_size(args: argparse.Namespace) -> Size:
-    from excavator.cli.costs import Size
+    from excavator.cli.registry import Size
 
     return Size(
         "--cycles", "cycles", args.cycles, "test cycles", float, (1, 2), 0, rate=EVALUATION_RATE

@@ -25,7 +25,7 @@ if TYPE_CHECKING:
     from collections.abc import Iterator
 
     from excavator.analysis.simulation import Reference, Simulation
-    from excavator.cli.costs import Size
+    from excavator.cli.registry import Size
     from excavator.dynamics.model import ExcavatorModel
     from excavator.io.output import Outputs
     from excavator.machine.parameters import Parameters
@@ -296,7 +296,7 @@ def forces(args: argparse.Namespace, outputs: Outputs) -> Failures:
 
 def _forces_size(args: argparse.Namespace) -> Size:
     """--samples of the move; a trajectory's rows, measured by pilots on the move."""
-    from excavator.cli.costs import Size
+    from excavator.cli.registry import Size
 
     if args.trajectory is None:
         return Size("--samples", "samples", args.samples, "samples", float, (11, 2011), 20_000)
@@ -329,7 +329,7 @@ def _rows(path: Path) -> int:
 
 def _simulate_size(args: argparse.Namespace) -> Size | None:
     """--duration in steps of --dt, or --batch in runs of its steps; a trajectory's own."""
-    from excavator.cli.costs import Size
+    from excavator.cli.registry import Size
 
     if getattr(args, "trajectory", None) is not None or getattr(args, "spool", None) is not None:
         return None  # as long as the user's file: bounded by the memory budget as it is read

@@ -6,17 +6,50 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
-    from excavator.cli.costs import Size
     from excavator.io.output import Outputs
 
-__all__ = ["Command", "Failures", "commands"]
+__all__ = ["Command", "Failures", "Size", "commands"]
 
 Failures = Sequence[str]
 """The lines that make a run fail after its data is written (``--strict``): exit 1."""
+
+
+@dataclass(frozen=True)
+class Size:
+    """A command's size knob: the option a user shrinks, its value and the work it makes.
+
+    ``units(value)`` is the work (``unit``: samples, poses, steps) at a value of the knob;
+    ``pilot`` are two small values whose runs measure bytes and seconds per unit; at or below
+    ``small`` units of work the run is known small and is not estimated. ``less`` is False
+    for a knob whose larger values are less work (``--dt``). ``pilot_args`` are set on the
+    pilots too (a trajectory's pilots run on the move); ``setting`` turns a pilot's value
+    into the option's (a list's first items); ``output(value)``, where given, is what the
+    outputs' size grows with, where not the work (a heat map grows with --grid, not its
+    cube); ``advice`` replaces "use OPTION VALUE or less" where no option shrinks the run.
+    ``rate`` (s, s per unit), where given, is a constant measured on the machine the docs
+    name, in place of pilots too long to run: the outputs are small."""
+
+    option: str
+    attribute: str
+    value: float
+    unit: str
+    units: Callable[[float], float]
+    pilot: tuple[float, float]
+    small: float
+    integer: bool = True
+    less: bool = True
+    pilot_args: dict[str, Any] = field(default_factory=dict)
+    setting: Callable[[float], Any] | None = None
+    output: Callable[[float], float] | None = None
+    advice: str | None = None
+    rate: tuple[float, float] | None = None
+
+    def is_small(self) -> bool:
+        return self.units(self.value) <= self.small
 
 
 @dataclass(frozen=True)

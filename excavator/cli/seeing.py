@@ -12,7 +12,7 @@ from excavator.cli.registry import Command, Failures
 from excavator.errors import ExcavatorError
 
 if TYPE_CHECKING:
-    from excavator.cli.costs import Size
+    from excavator.cli.registry import Size
     from excavator.dynamics.model import ExcavatorModel
     from excavator.io.output import Outputs
 
@@ -90,7 +90,7 @@ def _play_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _play_size(args: argparse.Namespace) -> Size | None:
     """--samples of a page; a live viewer writes nothing and runs until stopped."""
-    from excavator.cli.costs import Size
+    from excavator.cli.registry import Size
 
     if args.html is None:
         return None
