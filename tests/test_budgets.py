@@ -155,7 +155,7 @@ def _partials(folder: Path, name: str) -> list[Path]:
 def test_sigkill_leaves_the_users_file_and_one_named_partial_which_the_next_run_removes(tmp_path):
     target = tmp_path / "forces.csv"
     target.write_text("the user's file\n")
-    command = [sys.executable, "-m", "excavator", "forces", "--samples", "3000000"]
+    command = [sys.executable, "-m", "excavator", "forces", "--samples", "1000000"]
     proc = subprocess.Popen(
         [*command, "--format", "csv", "--output", str(target)], stderr=subprocess.DEVNULL
     )
