@@ -236,3 +236,18 @@ def test_a_read_only_cache_falls_back_to_a_private_one_with_one_line(tmp_path):
     assert proc.returncode == 0, err
     assert err.count("\n") == 1 and "using a private temporary cache" in err, err
     assert out.startswith("Simulated move operation")
+
+
+def test_outputs_on_one_file_system_are_summed(tmp_path, monkeypatch, capsys):
+    table, page = tmp_path / "sim.csv", tmp_path / "sim.html"
+    argv = ["simulate", "--duration", "30", "--format", "csv", "--output", str(table)]
+    argv += ["--html", str(page)]
+    found = _estimate(argv)
+    each = [found.bytes(table), found.bytes(page)]
+    assert min(each) > 0
+    monkeypatch.setattr(output, "free_space", _free(int(max(each) * 1.05)))
+    assert main(argv) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1
+    assert f"{table} and {page} would take together about" in err, err
+    assert list(tmp_path.iterdir()) == []

@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import io
 import math
+import os
 import time
 import warnings
 from collections.abc import Callable
@@ -143,7 +144,7 @@ def estimate(command: Command, args: argparse.Namespace, always: bool = False) -
     pilot(command, args, low)  # warms what a first run pays once: imports, caches, compiling
     t1, b1 = pilot(command, args, low)
     t2, b2 = pilot(command, args, high)
-    writes = {path: (b1.get(path, 0.0), b2.get(path, 0.0)) for path in {*b1, *b2}}
+    writes = {path: (b1.get(path, 0.0), b2.get(path, 0.0)) for path in dict.fromkeys([*b1, *b2])}
     return Estimate(size, (t1, t2), writes)
 
 
@@ -159,12 +160,12 @@ def check(command: Command, args: argparse.Namespace) -> None:
 def _check_disk(found: Estimate, args: argparse.Namespace) -> None:
     from excavator.io import output
 
-    folders: dict[Path, list[Path | None]] = {}
+    systems: dict[int, tuple[Path, list[Path | None]]] = {}  # by file system: their sum
     for path in found.writes:
         folder = output.landing(path, found.bytes(path))
         if folder is not None:
-            folders.setdefault(folder, []).append(path)
-    for folder, paths in folders.items():
+            systems.setdefault(os.stat(folder).st_dev, (folder, []))[1].append(path)
+    for folder, paths in systems.values():
         free = output.free_space(folder)
         need = sum(found.bytes(path) for path in paths)
         if need <= free:
