@@ -333,7 +333,7 @@ CLI_VALUES = [
     Case(
         "page of 10^9 steps",
         ("simulate", "--duration", "1e6", "--html", "{d}/p.html"),
-        "p.html would take about",
+        "p.html would take",
         limited=True,
     ),
     Case("gains", ("simulate", "--gains=-1,2"), "--gains: must be"),
@@ -502,7 +502,7 @@ BUDGETS = [
     Case(
         "simulate 1e6 s to a page",
         ("simulate", "--duration", "1e6", "--html", "{d}/p.html"),
-        "would take about",
+        "p.html would take",
     ),
     Case("energy 1e6 s", ("energy", "--duration", "1e6"), "steps would take about"),
     Case(
