@@ -251,3 +251,27 @@ def test_outputs_on_one_file_system_are_summed(tmp_path, monkeypatch, capsys):
     assert out == "" and err.count("\n") == 1
     assert f"{table} and {page} would take together about" in err, err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_two_processes_writing_one_output_leave_one_whole_file(tmp_path):
+    target = tmp_path / "forces.csv"
+    argv = ("forces", "--samples", "20001", "--format", "csv", "--output", str(target))
+    runs = [_excavator(*argv, cache=tmp_path / "cache") for _ in range(2)]
+    assert [run.communicate(timeout=300) and run.returncode for run in runs] == [0, 0]
+    assert (
+        main(
+            [
+                "forces",
+                "--samples",
+                "20001",
+                "--format",
+                "csv",
+                "--output",
+                str(tmp_path / "one.csv"),
+                "--quiet",
+            ]
+        )
+        == 0
+    )
+    assert target.read_bytes() == (tmp_path / "one.csv").read_bytes()
+    assert {p.name for p in tmp_path.iterdir()} - {"cache"} == {"forces.csv", "one.csv"}
