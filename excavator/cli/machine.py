@@ -34,8 +34,10 @@ def _mjcf_arguments(parser: argparse.ArgumentParser) -> None:
 
 def mjcf(args: argparse.Namespace, outputs: Outputs) -> Failures:
     from excavator.io.mjcf import mjcf_text
+    from excavator.machine.parameters import require_spatial
 
     model = machine_model(args)
+    require_spatial(model.params, "MuJoCo's model")
     if args.linkage_masses and model.params.linkage_masses is None:
         raise ExcavatorError(
             f"--linkage-masses: {model.params.path.name} has no linkage_masses section (the "

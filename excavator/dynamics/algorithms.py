@@ -15,6 +15,7 @@ import pinocchio as pin
 
 from excavator.dynamics.model import ExcavatorModel
 from excavator.errors import ExcavatorError
+from excavator.machine.parameters import require_spatial
 
 if TYPE_CHECKING:
     from excavator.dynamics.formulations import Chain, PointMass
@@ -48,6 +49,13 @@ def threads_for(model: ExcavatorModel, states: int) -> int:
     return max(1, min(model.threads, states // STATES_PER_THREAD))
 
 
+def still_swing(model: ExcavatorModel, qd: np.ndarray, qdd: np.ndarray) -> None:
+    """Refuse, in one line, a motion whose swing moves on a machine with a planar inertia
+    (``require_spatial``): its torques would depend on the unknown axes."""
+    if model.params.planar_links and (np.any(qd[..., 0] != 0) or np.any(qdd[..., 0] != 0)):
+        require_spatial(model.params, "a motion that swings the house (theta1 moves)")
+
+
 def inverse_dynamics(
     model: ExcavatorModel, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, method: str = "rnea"
 ) -> np.ndarray:
@@ -59,6 +67,7 @@ def inverse_dynamics(
     (eqs. 16-18), with the payload added by eq. 32.
     """
     q, qd, qdd = _batch(q), _batch(qd), _batch(qdd)
+    still_swing(model, qd, qdd)
     if method != "rnea":
         return _formulation(model, method, q, qd, qdd)
     if len(q) == 1:

@@ -22,10 +22,11 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from excavator.dynamics.algorithms import threads_for
+from excavator.dynamics.algorithms import still_swing, threads_for
 from excavator.dynamics.model import ExcavatorModel
 from excavator.errors import ExcavatorError
 from excavator.kinematics.frames import WORLD_FROM_PAPER
+from excavator.machine.parameters import require_spatial
 
 __all__ = ["BLADE_POSITIONS", "WholeMachine", "ground_wrench", "whole_machine", "whole_torques"]
 
@@ -164,6 +165,9 @@ def whole_torques(
     the arm's four joint torques (N m). Arguments as ``ground_wrench``."""
     q = np.atleast_2d(q)
     n = len(q)
+    if np.any(np.asarray(slew_rate) != 0) or np.any(np.asarray(slew_acceleration) != 0):
+        require_spatial(machine.arm.params, "a slew of the house")
+    still_swing(machine.arm, np.atleast_2d(qd), np.atleast_2d(qdd))
     zero = np.zeros((n, 6))
     v = np.column_stack([zero, np.broadcast_to(slew_rate, n), np.atleast_2d(qd)])
     a = np.column_stack([zero, np.broadcast_to(slew_acceleration, n), np.atleast_2d(qdd)])

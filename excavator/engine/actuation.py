@@ -87,6 +87,7 @@ from excavator.hydraulics import circuit as circuit_module
 from excavator.hydraulics import flows as circuit_equations
 from excavator.hydraulics.circuit import Circuit, circuit_of
 from excavator.hydraulics.flows import ATMOSPHERE, Flows, chamber_volumes, flows, orifice
+from excavator.machine.parameters import require_spatial
 
 __all__ = [
     "GAMMA",
@@ -421,6 +422,9 @@ def build_hydraulic_engine(
     the file has no ``hydraulics`` section), compiled and cached like the step engine's, one
     library per structure and circuit structure, in ``substeps`` ROS2 steps per control
     step."""
+    require_spatial(
+        model.params, "the hydraulic engine, which simulates the arm in three dimensions,"
+    )
     circuit = circuit_of(model.params)
     compiler = uncompiled("the hydraulic engine") if compiled else None
     numbers = machine_numbers(model)

@@ -38,6 +38,7 @@ __all__ = [
     "inertia_tensor",
     "load_parameters",
     "require_bucket",
+    "require_spatial",
     "urdf_dir",
 ]
 
@@ -302,7 +303,8 @@ class Parameters:
     and the cylinders' barrels' and rods' masses (kg), centres of mass (m, along each part
     from its pin) and inertias (kg m^2, across its axis), ``excavator.dynamics.linkage``; or
     None. ``ground`` is the ground's height relative to the boom foot pin, point 1 (m); or
-    None.
+    None. ``planar_links`` are the links whose file gives only their pitch inertia
+    (PITCH_INERTIA).
     """
 
     path: Path
@@ -321,6 +323,7 @@ class Parameters:
     whole_machine: dict[str, Any] | None = None
     linkage_masses: dict[str, Any] | None = None
     ground: float | None = None
+    planar_links: tuple[str, ...] = ()
 
     def __repr__(self) -> str:
         optional = [s for s in OPTIONAL_SECTIONS[:4] if getattr(self, s) is not None]
@@ -406,9 +409,52 @@ def read_yaml(path: Path, what: str = "parameter file") -> dict[str, Any]:
     return raw
 
 
+PITCH_INERTIA = "pitch_inertia"
+"""A link's moment of inertia about its centre of mass on the pitch axis alone (kg m^2),
+where only a planar model of it is published: the body is taken as symmetric about the
+machine's mid-plane (no products with the pitch axis), and its other two axes are left
+unknown. Its tensor is then diag(I/2, I/2, I), a placeholder on which no motion at a fixed
+swing depends; a motion that swings, or a three-dimensional analysis, is refused
+(``require_spatial``)."""
+
+
+def _planar(raw: dict[str, Any]) -> tuple[dict[str, Any], tuple[str, ...]]:
+    """``raw`` with each link's ``pitch_inertia`` replaced by its placeholder tensor (the
+    PITCH_INERTIA docstring), and the names of those links."""
+    links = raw.get("links")
+    if not isinstance(links, dict):
+        return raw, ()
+    planar, out = [], dict(links)
+    for name, link in links.items():
+        if not isinstance(link, dict) or PITCH_INERTIA not in link:
+            continue
+        where = f"links.{name}"
+        if "inertia" in link:
+            raise ParameterError(f"{where}: give inertia or {PITCH_INERTIA}, not both")
+        pitch = _leaf((_POSITIVE, "kg m^2"), link[PITCH_INERTIA], f"{where}.{PITCH_INERTIA}")
+        tensor = {"value": [pitch / 2, pitch / 2, pitch, 0.0, 0.0, 0.0], "unit": "kg m^2"}
+        tensor["symbol"] = f"I ({name}: its pitch axis's; the others a placeholder)"
+        out[name] = {**{k: v for k, v in link.items() if k != PITCH_INERTIA}, "inertia": tensor}
+        planar.append(str(name))
+    return {**raw, "links": out}, tuple(planar)
+
+
+def require_spatial(params: Parameters, what: str) -> None:
+    """One line where ``what``, a motion that swings or a three-dimensional analysis, needs
+    the full inertia of links that give their pitch axis's alone."""
+    if params.planar_links:
+        names = ", ".join(f"links.{name}" for name in params.planar_links)
+        raise ParameterError(
+            f"{params.path.name}: {what} needs the full inertia of every link, and {names} "
+            f"give only the pitch axis's ({PITCH_INERTIA}): add inertia: [Ixx, Iyy, Izz, "
+            "Ixy, Ixz, Iyz], or keep the swing still"
+        )
+
+
 def _build(path: Path, raw: dict[str, Any]) -> Parameters:
     if raw.get("schema") != SCHEMA_VERSION:
         raise ParameterError(f"schema: must be {SCHEMA_VERSION!r}, got {short(raw.get('schema'))}")
+    raw, planar = _planar(raw)
     values = _section(_SCHEMA, {k: v for k, v in raw.items() if k != "schema"}, "")
     links = {name: _link(values["links"][name], f"links.{name}") for name in LINK_NAMES}
     for name, cylinder in values["cylinders"].items():
@@ -434,6 +480,7 @@ def _build(path: Path, raw: dict[str, Any]) -> Parameters:
         whole_machine=values.get("whole_machine"),
         linkage_masses=values.get("linkage_masses"),
         ground=values.get("ground"),
+        planar_links=planar,
     )
 
 
