@@ -189,6 +189,13 @@ BAD_PINS = [
         ),
         "links.boom.gyration: every radius must be positive",
     ),
+    (
+        lambda r: r["links"]["boom"].update(
+            mass={"value": 100, "unit": "kg", "symbol": "m"},
+            com={"value": [5000.0, 0.0], "unit": "m", "symbol": "CG"},
+        ),
+        "links.boom.com: 5000 m from the link's joint",
+    ),
 ]
 
 

@@ -292,6 +292,11 @@ def _link_mass(link: str, raw: Any, frame: _Body, where: str) -> Any:
             raise ParameterError(f"{where}.com.unit: must be 'mm' or 'm'")
         local = frame.to_local(point * _UNITS[com["unit"]])
         distance, angle = float(np.hypot(*local)), _angle(local)
+        if not 1e-6 <= distance <= 100:
+            raise ParameterError(
+                f"{where}.com: {distance:g} m from the link's joint; a centre of mass must lie "
+                "from 1 um to 100 m from it"
+            )
         out["com_distance"] = _leaf(distance, "m", f"l_CG ({link})")
         out["com_angle"] = _leaf(abs(math.degrees(angle)), "deg", f"alpha ({link})")
         out["com_side"] = _leaf(1 if angle >= 0 else -1, "1", f"sign(alpha) ({link})")
