@@ -122,7 +122,7 @@ def _cylinders(params: Parameters, q: np.ndarray, qd: np.ndarray) -> tuple[np.nd
 
 
 def _move(params: Parameters, t: np.ndarray) -> tuple[np.ndarray, ...]:
-    path = move_path(t)
+    path = move_path(t, params.move)
     at = inverse_pose(params, path.p)
     qd, qdd = pose_rates(params, at, path.pd, path.pdd)
     length, dl_dq = pose_lengths(params, at)

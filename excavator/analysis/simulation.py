@@ -114,7 +114,7 @@ class Reference(Frozen):
 def move_reference(params: Parameters, dt: float, steps: int, start: int = 0) -> Reference:
     """The move operation (eq. 33, eqs. 34-39) as a Reference at the samples ``start`` to
     ``steps`` (both included) of dt."""
-    path = move_path(np.arange(start, steps + 1) * dt)
+    path = move_path(np.arange(start, steps + 1) * dt, params.move)
     q = inverse_kinematics(params, path.p)
     return Reference(dt, q, *joint_rates(params, q, path.pd, path.pdd), start)
 

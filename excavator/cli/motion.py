@@ -266,7 +266,7 @@ def forces(args: argparse.Namespace, outputs: Outputs) -> Failures:
             motion = move_operation_chunks(
                 model, fine, args.duration, args.method, tip, linkage_masses=linkage
             )
-        what = f"Loaded move operation (eq. 33): {args.samples} samples over {args.duration:g} s"
+        what = f"{_move_name(model.params)}: {args.samples} samples over {args.duration:g} s"
     else:
         from excavator.analysis.trajectory import load_trajectory, trajectory_pieces
 
@@ -292,6 +292,48 @@ def forces(args: argparse.Namespace, outputs: Outputs) -> Failures:
         stream, model.params, shown, args.format, title, margin, table_layout(args), motion
     )
     return [f"infeasible: {v.describe()}" for v in totals.violations] if args.strict else []
+
+
+def _move_name(params: Parameters, loaded: bool = True) -> str:
+    """What the move is, for a title: the paper's (eq. 33), or a fitted one, said so."""
+    if params.move is None:
+        return "Loaded move operation (eq. 33)" if loaded else "move operation"
+    (x0, y0), a = params.move["centre"], params.move["amplitude"]
+    move = (
+        f"move of eq. 33's form fitted to {params.path.name} (centre {x0:.3g}, {y0:.3g} m, "
+        f"amplitude {a:.3g} m; not the paper's path)"
+    )
+    return f"Loaded {move}" if loaded else move
+
+
+def fit_move(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    from excavator.kinematics.path import fitted_move
+    from excavator.machine.parameters import load_parameters
+
+    params = load_parameters(args.params)
+    move = fitted_move(params)
+    if move is None:
+        raise ExcavatorError(
+            f"{params.path.name}: no figure-of-eight of eq. 33's form fits within its reach "
+            "and joint limits, however small"
+        )
+    (x0, y0), a = move["centre"], move["amplitude"]
+    text = (
+        f"# A figure-of-eight of eq. 33's form fitted to {params.path.name}: the paper's\n"
+        "# centre and amplitude scaled by its arm (l_12 + l_23), the amplitude halved until\n"
+        "# every sample is within reach and the joint limits. Add to the file.\n"
+        "move:\n"
+        f"  centre: {{value: [{x0:.6g}, {y0:.6g}], unit: m, symbol: '(x0, y0)', "
+        "assumption: 'eq. 33 scaled to this machine (excavator fit-move)'}\n"
+        f"  amplitude: {{value: {a:.6g}, unit: m, symbol: a, "
+        "assumption: 'eq. 33 scaled to this machine (excavator fit-move)'}\n"
+    )
+    return write_text(outputs, args, text)
+
+
+def _fit_move_arguments(parser: argparse.ArgumentParser) -> None:
+    options.params(parser)
+    options.output(parser)
 
 
 def _forces_size(args: argparse.Namespace) -> Size:
@@ -472,7 +514,8 @@ def simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
     if html is not None:
         pieces = _kept(pieces, kept)
     title = (
-        f"Simulated move operation: plant payload {plant.payload_mass:.2f} kg, controller "
+        f"Simulated {_move_name(plant.params, loaded=False)}: plant payload "
+        f"{plant.payload_mass:.2f} kg, controller "
         f"payload {controller.model.payload_mass:.2f} kg, gains {args.gains[0]:g},"
         f"{args.gains[1]:g}, start {args.perturb:g} deg off, dt {args.dt:g} s, "
         f"{args.integrator}"
@@ -568,8 +611,21 @@ ENERGY = Command(
     size=_simulate_size,
 )
 
+FIT_MOVE = Command(
+    "fit-move",
+    "a figure-of-eight of eq. 33's form for a machine the paper's move does not fit",
+    _fit_move_arguments,
+    fit_move,
+    (
+        "excavator fit-move",
+        "excavator fit-move --params my_machine.yaml >> my_machine.yaml",
+    ),
+    machine=False,
+)
+
 COMMANDS = (
     FORCES,
     SIMULATE,
     ENERGY,
+    FIT_MOVE,
 )

@@ -3,16 +3,16 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 if TYPE_CHECKING:
-    pass
+    from excavator.machine.parameters import Parameters
 
 from excavator.frozen import Frozen
 
-__all__ = ["BUCKET_PITCH", "MOVE_PERIOD", "PathSamples", "move_path"]
+__all__ = ["BUCKET_PITCH", "MOVE_PERIOD", "PathSamples", "fitted_move", "move_path"]
 
 
 MOVE_PERIOD = 3.0
@@ -55,16 +55,61 @@ def _empty(n: int, k: int) -> np.ndarray:
     return np.empty((k, n)).T
 
 
-def move_path(t: np.ndarray) -> PathSamples:
+def move_path(t: np.ndarray, move: dict[str, Any] | None = None) -> PathSamples:
     """The move operation's path of point 3 (eq. 33) and its exact time derivatives.
 
-    x3 = 0.40 sin(4 pi t / 3) + 2, y3 = 0.76, z3 = 0.40 cos(2 pi t / 3), in m, t in s.
+    x3 = 0.40 sin(4 pi t / 3) + 2, y3 = 0.76, z3 = 0.40 cos(2 pi t / 3), in m, t in s; or,
+    for a parameter file's ``move`` section (a figure-of-eight of eq. 33's form fitted to
+    another machine, ``fitted_move``), its ``centre`` (x0, y0) and ``amplitude`` in place of
+    (2, 0.76) and 0.40.
     """
+    x0, y0, a = (_X0, _Y0, _AMPLITUDE) if move is None else (*move["centre"], move["amplitude"])
     t = np.asarray(t, dtype=float)
     sz, cz = np.sin(_OMEGA_Z * t), np.cos(_OMEGA_Z * t)
     sx, cx = 2 * sz * cz, 1 - 2 * sz * sz  # omega_x = 2 omega_z: double angles
-    zero, a = np.zeros_like(t), _AMPLITUDE
-    p = _columns(a * sx + _X0, zero + _Y0, a * cz)
+    zero = np.zeros_like(t)
+    p = _columns(a * sx + x0, zero + y0, a * cz)
     pd = _columns(a * _OMEGA_X * cx, zero, -a * _OMEGA_Z * sz)
     pdd = _columns(-a * _OMEGA_X**2 * sx, zero, -a * _OMEGA_Z**2 * cz)
     return PathSamples(t, p, pd, pdd)
+
+
+PAPER_ARM = 2.07 + 1.05
+"""m: the paper machine's boom and stick, l_12 + l_23 (Table 1), to which eq. 33's
+figure-of-eight is sized."""
+
+
+def fitted_move(params: Parameters, samples: int = 301) -> dict[str, Any] | None:
+    """A figure-of-eight of eq. 33's form for another machine: the paper's centre and
+    amplitude scaled by its arm (l_12 + l_23) against the paper's; where that does not fit,
+    the centre on a grid about it and the amplitude halved, until every one of ``samples``
+    over a period is within reach and the joint limits with the bucket level (eq. 39). The
+    largest amplitude wins, then the centre nearest the scaled paper's. None where nothing
+    fits. Not the paper's path: a way to run the move's form on a machine it does not fit."""
+    from excavator.kinematics.inverse import inverse_pose
+
+    scale = (params.chain["l_12"] + params.chain["l_23"]) / PAPER_ARM
+    t = np.linspace(0.0, MOVE_PERIOD, samples)
+    paper = np.array([_X0, _Y0]) * scale
+    offsets = [(0.0, 0.0)] + [
+        (dx, dy) for dx in FIT_STEPS for dy in FIT_STEPS if (dx, dy) != (0.0, 0.0)
+    ]
+    best: tuple[float, float, dict[str, Any]] | None = None
+    for dx, dy in offsets:
+        centre = paper + scale * np.array([dx, dy])
+        amplitude = _AMPLITUDE * scale
+        for _ in range(8):
+            move = {"centre": [float(c) for c in centre], "amplitude": amplitude}
+            if np.isfinite(inverse_pose(params, move_path(t, move).p, strict=False).q).all():
+                key = (-amplitude, float(np.hypot(dx, dy)))
+                if best is None or key < best[:2]:
+                    best = (*key, move)
+                break
+            amplitude /= 2
+        if best is not None and best[0] == -_AMPLITUDE * scale:
+            break  # the full amplitude fits: nothing beats it
+    return None if best is None else best[2]
+
+
+FIT_STEPS = (-0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6)
+"""m at the paper's scale: the offsets of the centres tried about the scaled paper's."""

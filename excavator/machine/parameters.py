@@ -179,6 +179,7 @@ _SCHEMA: dict[str, Any] = {
     "limits": dict.fromkeys(JOINT_NAMES, _LIMITS),
     "drawing": _fields(_ANGLE, "swing_H1"),
     "ground": _HEIGHT,
+    "move": {"centre": _POINT, "amplitude": _LENGTH},
 }
 _VOLUMES = {name: (_POSITIVE, "cm^3") for name in ("dead_A", "dead_B", "hose_A", "hose_B")}
 _EDGES = {
@@ -250,7 +251,15 @@ _SCHEMA["linkage_masses"] = {
     "link_B2H4": _LINKAGE_LINK,
     **dict.fromkeys(JOINT_NAMES, _LINKAGE_CYLINDER),
 }
-OPTIONAL_SECTIONS = ("hydraulics", "whole_machine", "linkage_masses", "ground", "bucket", "soil")
+OPTIONAL_SECTIONS = (
+    "hydraulics",
+    "whole_machine",
+    "linkage_masses",
+    "ground",
+    "bucket",
+    "soil",
+    "move",
+)
 """Sections a parameter file may leave out: ``hydraulics``, the circuit that only
 ``--actuation hydraulic`` needs, and ``whole_machine``, the undercarriage, blade, house,
 counterweight and operator that tipping and the stability margin need, and
@@ -258,7 +267,9 @@ counterweight and operator that tipping and the stability margin need, and
 ``ground``, the ground's height relative to the boom foot pin (m, negative below it), which
 the working ranges need where there is no ``whole_machine`` to place it, and ``bucket`` and
 ``soil``, the bucket's section and the soil's density that a rated (heaped) load and the dig
-cycle need; without a bucket the default payload is none."""
+cycle need; without a bucket the default payload is none; and ``move``, the centre (x0, y0)
+and amplitude of a figure-of-eight of eq. 33's form for a machine the paper's does not fit
+(``excavator fit-move`` writes it)."""
 
 
 @dataclass(frozen=True, repr=False)
@@ -304,7 +315,8 @@ class Parameters:
     from its pin) and inertias (kg m^2, across its axis), ``excavator.dynamics.linkage``; or
     None. ``ground`` is the ground's height relative to the boom foot pin, point 1 (m); or
     None. ``planar_links`` are the links whose file gives only their pitch inertia
-    (PITCH_INERTIA).
+    (PITCH_INERTIA). ``move`` is the figure-of-eight that replaces eq. 33's, ``centre``
+    [x0, y0] and ``amplitude`` in m; or None.
     """
 
     path: Path
@@ -324,6 +336,7 @@ class Parameters:
     linkage_masses: dict[str, Any] | None = None
     ground: float | None = None
     planar_links: tuple[str, ...] = ()
+    move: dict[str, Any] | None = None
 
     def __repr__(self) -> str:
         optional = [s for s in OPTIONAL_SECTIONS[:4] if getattr(self, s) is not None]
@@ -481,6 +494,7 @@ def _build(path: Path, raw: dict[str, Any]) -> Parameters:
         linkage_masses=values.get("linkage_masses"),
         ground=values.get("ground"),
         planar_links=planar,
+        move=values.get("move"),
     )
 
 
