@@ -28,6 +28,7 @@ import scipy.optimize
 
 from excavator.errors import ExcavatorError
 from excavator.kinematics.frames import link_poses
+from excavator.kinematics.inverse import boom_foot
 from excavator.machine.parameters import Parameters
 
 __all__ = ["RANGE_NAMES", "WorkingRanges", "ground_height", "working_ranges"]
@@ -70,7 +71,7 @@ class WorkingRanges:
 
 def ground_height(params: Parameters) -> float:
     """The ground's height (m) relative to the boom foot pin (point 1): the file's ``ground``,
-    else what its ``whole_machine`` places (point 0's height and the bracket's l_01, delta_L3)."""
+    else what its ``whole_machine`` places (point 0's height and point 1 above it, eq. 34)."""
     if params.ground is not None:
         return params.ground
     if params.whole_machine is None:
@@ -78,17 +79,14 @@ def ground_height(params: Parameters) -> float:
             f"{params.path.name}: has neither ground nor whole_machine: the working ranges need "
             "the ground's height (ground: the ground's height relative to the boom foot, m)"
         )
-    c = params.chain
-    return -(params.whole_machine["swing_pin"][1] + c["l_01"] * np.sin(c["delta_L3"]))
+    return -(params.whole_machine["swing_pin"][1] + boom_foot(params)[1])
 
 
 def tip(params: Parameters, q: np.ndarray) -> np.ndarray:
     """The tooth tip (N, 2) in the side view, x forward and y up, from point 1 (m)."""
     rotation, origin = link_poses(params, q)["bucket"]
     point = origin + rotation[:, :, 0] * params.chain["l_34"]
-    c = params.chain
-    foot = c["l_01"] * np.array([np.cos(c["delta_L3"]), np.sin(c["delta_L3"])])
-    return point[:, :2] - foot
+    return point[:, :2] - np.array(boom_foot(params))
 
 
 def working_ranges(params: Parameters) -> WorkingRanges:
@@ -96,8 +94,7 @@ def working_ranges(params: Parameters) -> WorkingRanges:
     ground = ground_height(params)
     lower, upper = params.lower_limits[1:], params.upper_limits[1:]
     if params.whole_machine is not None:
-        c = params.chain
-        shift = params.whole_machine["swing_pin"][0] + c["l_01"] * np.cos(c["delta_L3"])
+        shift = params.whole_machine["swing_pin"][0] + boom_foot(params)[0]
         origin = "slew axis"
     else:
         shift, origin = 0.0, "boom foot"

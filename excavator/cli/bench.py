@@ -426,7 +426,7 @@ def _estimate_rows(samples: int, grid: int) -> list[Row]:
         command, args = parse(argv)
         found = estimate(command, args, always=True)
         assert found is not None
-        measured, _ = pilot(command, args, found.size.value)
+        measured, _ = pilot(command, args, found.size, found.size.value)
         rows.append(
             Row(
                 "estimate",

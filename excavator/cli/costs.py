@@ -114,12 +114,10 @@ class _Counting(Outputs):
 
 
 def pilot(
-    command: Command, args: argparse.Namespace, value: float
+    command: Command, args: argparse.Namespace, size: Size, value: float
 ) -> tuple[float, dict[Path | None, float]]:
-    """Seconds and bytes per output of ``command`` run at ``value`` of its knob, its outputs
-    counted and not written."""
-    size = command.size(args) if command.size is not None else None
-    assert size is not None
+    """Seconds and bytes per output of ``command`` run at ``value`` of its knob ``size``, its
+    outputs counted and not written."""
     setting = value if size.setting is None else size.setting(value)
     given = {**vars(args), size.attribute: setting, "quiet": True, "strict": False}
     trial = argparse.Namespace(**{**given, **size.pilot_args})
@@ -141,9 +139,9 @@ def estimate(command: Command, args: argparse.Namespace, always: bool = False) -
     if size.rate is not None:
         fixed, rate = size.rate
         return Estimate(size, (fixed + rate * size.units(low), fixed + rate * size.units(high)), {})
-    pilot(command, args, low)  # warms what a first run pays once: imports, caches, compiling
-    t1, b1 = pilot(command, args, low)
-    t2, b2 = pilot(command, args, high)
+    pilot(command, args, size, low)  # warms what a first run pays once: imports, caches, compiling
+    t1, b1 = pilot(command, args, size, low)
+    t2, b2 = pilot(command, args, size, high)
     writes = {path: (b1.get(path, 0.0), b2.get(path, 0.0)) for path in dict.fromkeys([*b1, *b2])}
     return Estimate(size, (t1, t2), writes)
 

@@ -30,10 +30,10 @@ from excavator.cli.options import (
     UsageError,
     machine_options,
     memory_budget,
-    nearest,
     needs_extra,
     time_budget,
 )
+from excavator.machine.text import nearest
 
 if TYPE_CHECKING:
     from excavator.cli.registry import Command

@@ -5,8 +5,9 @@ from __future__ import annotations
 
 import argparse
 import math
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
 from pathlib import Path
+from typing import TypeVar
 
 MAX_COUNT = 10**12  # samples, frames, angles: more is refused before any arithmetic
 
@@ -34,19 +35,6 @@ class UsageError(Exception):
 def needs_extra(extra: str) -> str:
     """How every message about a missing extra ends: what to install."""
     return f"needs the {extra} extra: pip install 'excavator[{extra}]'"
-
-
-def nearest(word: str, candidates: Iterable[str]) -> str:
-    """``"; did you mean X?"`` with the candidates nearest to ``word`` (all of the equally
-    near, by difflib's similarity ratio), or ``""`` where none is near."""
-    import difflib
-
-    scored = [(difflib.SequenceMatcher(None, word, c).ratio(), c) for c in candidates]
-    best = max((score for score, _ in scored), default=0.0)
-    if best < 0.6:
-        return ""
-    names = [c for score, c in scored if score == best]
-    return f"; did you mean {' or '.join(names)}?"
 
 
 def number(check: Callable[[float], bool], what: str) -> Callable[[str], float]:
@@ -94,20 +82,25 @@ def whole(minimum: int, maximum: int = MAX_COUNT) -> Callable[[str], int]:
 
 def time_budget(text: str) -> float:
     from excavator.budget import parse_duration
-    from excavator.errors import ExcavatorError
 
-    try:
-        return parse_duration(text)
-    except ExcavatorError as error:
-        raise argparse.ArgumentTypeError(str(error)) from None
+    return _argument(parse_duration, text)
 
 
 def memory_budget(text: str) -> int:
     from excavator.budget import parse_size
+
+    return _argument(parse_size, text)
+
+
+_Parsed = TypeVar("_Parsed")
+
+
+def _argument(parse: Callable[[str], _Parsed], text: str) -> _Parsed:
+    """``parse(text)`` as argparse's type: its one-line ExcavatorError a usage error."""
     from excavator.errors import ExcavatorError
 
     try:
-        return parse_size(text)
+        return parse(text)
     except ExcavatorError as error:
         raise argparse.ArgumentTypeError(str(error)) from None
 
@@ -158,13 +151,9 @@ def params(parser: argparse.ArgumentParser) -> None:
 
 
 def shipped_machine(text: str) -> Path:
-    from excavator.errors import ExcavatorError
     from excavator.machine.catalogue import machine_file
 
-    try:
-        return machine_file(text)
-    except ExcavatorError as error:
-        raise argparse.ArgumentTypeError(str(error)) from None
+    return _argument(machine_file, text)
 
 
 def output(parser: argparse.ArgumentParser) -> None:

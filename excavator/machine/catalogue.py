@@ -12,6 +12,7 @@ from pathlib import Path
 
 from excavator.errors import ExcavatorError
 from excavator.machine.parameters import urdf_dir
+from excavator.machine.text import nearest
 
 __all__ = ["DEFAULT_MACHINE", "MACHINES", "ShippedMachine", "machine_file"]
 
@@ -54,11 +55,8 @@ def machine_file(name: str) -> Path:
     for machine in MACHINES:
         if machine.name == name:
             return machine.path
-    import difflib
-
     names = [m.name for m in MACHINES]
-    near = difflib.get_close_matches(name, names, n=3, cutoff=0.6)
-    hint = f"; did you mean {' or '.join(near)}?" if near else ""
     raise ExcavatorError(
-        f"unknown machine {name[:40]!r}{hint} (excavator machines lists them: {', '.join(names)})"
+        f"unknown machine {name[:40]!r}{nearest(name, names)} (excavator machines lists "
+        f"them: {', '.join(names)})"
     )

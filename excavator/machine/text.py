@@ -8,10 +8,11 @@ by its offset. Values quoted in messages are shortened, so that a message stays 
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-__all__ = ["read_text", "short"]
+__all__ = ["nearest", "read_text", "short"]
 
 SHORT = 40
 """Most characters of a user's value quoted in a message."""
@@ -42,3 +43,16 @@ def short(value: Any, quote: bool = True) -> str:
     text = repr(value) if quote else str(value)
     text = " ".join(text.split())
     return text if len(text) <= SHORT else text[: SHORT - 3] + "..."
+
+
+def nearest(word: str, candidates: Iterable[str]) -> str:
+    """``"; did you mean X?"`` with the candidates nearest to ``word`` (all of the equally
+    near, by difflib's similarity ratio), or ``""`` where none is near."""
+    import difflib
+
+    scored = [(difflib.SequenceMatcher(None, word, c).ratio(), c) for c in candidates]
+    best = max((score for score, _ in scored), default=0.0)
+    if best < 0.6:
+        return ""
+    names = [c for score, c in scored if score == best]
+    return f"; did you mean {' or '.join(names)}?"
