@@ -62,6 +62,7 @@ __all__ = [
 ]
 
 from excavator.machine.schemas import PAPER_SCHEMA, PIN_SCHEMA
+from excavator.machine.text import short
 
 _UNITS = {"mm": 1e-3, "m": 1.0}
 BODIES = {
@@ -115,7 +116,7 @@ def _points(raw: Any, where: str) -> dict[str, dict[str, np.ndarray]]:
         raise ParameterError(f"{where}: must be a mapping with unit and the bodies")
     unit = raw.get("unit")
     if unit not in _UNITS:
-        raise ParameterError(f"{where}.unit: must be 'mm' or 'm', got {unit!r}"[:120])
+        raise ParameterError(f"{where}.unit: must be 'mm' or 'm', got {short(unit)}")
     scale = _UNITS[unit]
     unknown = sorted(set(map(str, raw)) - {"unit", *BODIES})
     if unknown:
@@ -167,7 +168,7 @@ def _bracket_angle(raw: Any, where: str) -> float:
         )
     if frame is not None:
         if frame != "machine":
-            raise ParameterError(f"{where}.bracket.frame: must be 'machine', got {frame!r}"[:120])
+            raise ParameterError(f"{where}.bracket.frame: must be 'machine', got {short(frame)}")
         return 0.0
     if not isinstance(horizontal, list) or len(horizontal) != 2:
         raise ParameterError(f"{where}.bracket.horizontal: must be two points [[x, y], [x, y]]")
