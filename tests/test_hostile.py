@@ -495,7 +495,7 @@ BUDGETS = [
     Case("envelope grid 3000", ("envelope", "--grid", "3000"), "poses would take about"),
     Case(
         "envelope with its plot",
-        ("envelope", "--grid", "2000", "--plot", "{d}/heat.png", "--output", "{d}/worst.txt"),
+        ("envelope", "--grid", "3000", "--plot", "{d}/heat.png", "--output", "{d}/worst.txt"),
         "poses would take about",
     ),
     Case("simulate 1e6 s", ("simulate", "--duration", "1e6"), "steps would take about"),

@@ -139,8 +139,9 @@ def estimate(command: Command, args: argparse.Namespace, always: bool = False) -
     if size.rate is not None:
         fixed, rate = size.rate
         return Estimate(size, (fixed + rate * size.units(low), fixed + rate * size.units(high)), {})
-    pilot(command, args, size, low)  # warms what a first run pays once: imports, caches, compiling
+    warm, _ = pilot(command, args, size, low)  # pays once what a first run pays: imports, caches
     t1, b1 = pilot(command, args, size, low)
+    t1 = min(t1, warm)  # a stall in the low pilot would flatten the rate: under-estimate
     t2, b2 = pilot(command, args, size, high)
     writes = {path: (b1.get(path, 0.0), b2.get(path, 0.0)) for path in dict.fromkeys([*b1, *b2])}
     return Estimate(size, (t1, t2), writes)
