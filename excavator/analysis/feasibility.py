@@ -53,7 +53,8 @@ class Violation:
 class Feasibility(Frozen):
     """Per sample, (N, 4): ``stroke`` how far the length is outside [min, max] (m, 0 inside),
     ``relief`` how far the pressure is above relief (Pa, 0 below), ``toggle`` how far |dl/dq|
-    is under the toggle threshold (m/rad, 0 above)."""
+    is under the toggle threshold (m/rad, 0 above); NaN where a machine has no such limit
+    (no circuit, a fixed swing's cylinder)."""
 
     stroke: np.ndarray
     relief: np.ndarray
@@ -85,6 +86,9 @@ def feasibility(params: Parameters, op: Operation, load: Duty) -> Feasibility:
     a cylinder near toggle (|dl/dq| below the parameter file's threshold)."""
     low, high = per_cylinder(params, "min_length"), per_cylinder(params, "max_length")
     stroke = np.maximum(low - op.length, 0) + np.maximum(op.length - high, 0)
+    if params.circuit is None:  # no relief, no threshold: nothing to check (NaN, absent)
+        absent = np.full_like(stroke, np.nan)
+        return Feasibility(stroke, absent, absent)
     relief = np.maximum(load.pressure - params.relief_pressure, 0)
     toggle = np.maximum(params.toggle_threshold - np.abs(op.dl_dq), 0)
     return Feasibility(stroke, relief, toggle)

@@ -28,7 +28,7 @@ from excavator.hydraulics.cylinders import cylinder_lengths, pose_lengths
 from excavator.hydraulics.forces import cylinder_forces, extension_rates
 from excavator.kinematics.frames import tip_force_torques
 from excavator.kinematics.inverse import inverse_pose
-from excavator.kinematics.path import MOVE_PERIOD, move_path
+from excavator.kinematics.path import MOVE_PERIOD, machine_move, move_path
 from excavator.kinematics.rates import pose_rates
 from excavator.machine.parameters import Parameters
 
@@ -122,7 +122,7 @@ def _cylinders(params: Parameters, q: np.ndarray, qd: np.ndarray) -> tuple[np.nd
 
 
 def _move(params: Parameters, t: np.ndarray) -> tuple[np.ndarray, ...]:
-    path = move_path(t, params.move)
+    path = move_path(t, machine_move(params))
     at = inverse_pose(params, path.p)
     qd, qdd = pose_rates(params, at, path.pd, path.pdd)
     length, dl_dq = pose_lengths(params, at)

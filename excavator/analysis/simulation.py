@@ -24,7 +24,7 @@ from excavator.hydraulics.cylinders import cylinder_lengths
 from excavator.hydraulics.forces import cylinder_forces, extension_rates, relief_force_limits
 from excavator.kinematics.frames import link_poses
 from excavator.kinematics.inverse import inverse_kinematics
-from excavator.kinematics.path import move_path
+from excavator.kinematics.path import machine_move, move_path
 from excavator.kinematics.rates import joint_rates
 from excavator.machine.parameters import Parameters
 
@@ -114,7 +114,7 @@ class Reference(Frozen):
 def move_reference(params: Parameters, dt: float, steps: int, start: int = 0) -> Reference:
     """The move operation (eq. 33, eqs. 34-39) as a Reference at the samples ``start`` to
     ``steps`` (both included) of dt."""
-    path = move_path(np.arange(start, steps + 1) * dt, params.move)
+    path = move_path(np.arange(start, steps + 1) * dt, machine_move(params))
     q = inverse_kinematics(params, path.p)
     return Reference(dt, q, *joint_rates(params, q, path.pd, path.pdd), start)
 
@@ -123,14 +123,20 @@ def move_reference(params: Parameters, dt: float, steps: int, start: int = 0) ->
 class ComputedTorque:
     """tau = ID(q, qd, qdd_ref + kd (qd_ref - qd) + kp (q_ref - q)) on the controller's own
     ``model``, turned into cylinder forces by F = tau / (dl/dq) and saturated at the relief
-    pressure: -p A_ann <= F <= p A_cap. Gains ``kp`` (1/s^2) and ``kd`` (1/s)."""
+    pressure: -p A_ann <= F <= p A_cap (unlimited where the machine has no circuit or its
+    actuators are not hydraulic). Gains ``kp`` (1/s^2) and ``kd`` (1/s)."""
 
     model: ExcavatorModel
     kp: float = 400.0
     kd: float = 40.0
 
     def __post_init__(self) -> None:
-        self.low, self.high = relief_force_limits(self.model.params)
+        params = self.model.params
+        hydraulic = all(params.actuator_kind(name) == "hydraulic" for name in params.cylinders)
+        if params.circuit is None or not hydraulic:  # no relief: ideal, unlimited actuators
+            self.low, self.high = np.full(4, -np.inf), np.full(4, np.inf)
+        else:
+            self.low, self.high = relief_force_limits(params)
 
     def forces(
         self, q: np.ndarray, qd: np.ndarray, reference: tuple[np.ndarray, np.ndarray, np.ndarray]
@@ -187,9 +193,13 @@ class Simulation(Frozen):
 
 
 def _torques(model: ExcavatorModel, q: np.ndarray, force: np.ndarray) -> np.ndarray:
-    """Joint torques tau = F dl/dq (N m), (N, 4), of cylinder forces (N) at poses q."""
+    """Joint torques tau = F dl/dq (N m), (N, 4), of cylinder forces (N) at poses q; 0 on a
+    fixed swing, which has no cylinder (its joint's reaction holds it)."""
     _, dl_dq = cylinder_lengths(model.params, q)
-    return force * dl_dq
+    tau = force * dl_dq
+    if model.params.swing_fixed:
+        tau[..., 0] = 0.0
+    return tau
 
 
 def _rollout(

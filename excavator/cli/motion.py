@@ -150,12 +150,23 @@ def _simulate_batch(args: argparse.Namespace, outputs: Outputs, steps: int) -> F
     return write_text(outputs, args, batch_report(summary, title, args.format))
 
 
-def _stepper() -> Any:
+def _moving(params: Parameters) -> Any:
+    """1 for each joint that moves, 0 for a fixed swing's (FIXED_SWING): what --perturb
+    offsets."""
+    import numpy as np
+
+    return np.array([0.0 if params.swing_fixed else 1.0, 1.0, 1.0, 1.0])
+
+
+def _stepper(params: Parameters) -> Any:
     """What steps ``simulate``: the compiled engine where the extra ``[engine]`` is
     installed (uncompiled, with one line on stderr, where no C compiler is found), else the
-    NumPy path of the core install."""
+    NumPy path of the core install. A machine the engine does not model (a fixed swing, a
+    planar inertia, no circuit) is stepped on the NumPy path."""
     from excavator.analysis.simulation import engine_pieces, simulate_pieces
 
+    if params.swing_fixed or params.planar_links or params.circuit is None:
+        return simulate_pieces
     try:
         import casadi  # noqa: F401
     except ImportError:
@@ -299,9 +310,10 @@ def _move_name(params: Parameters, loaded: bool = True) -> str:
     if params.move is None:
         return "Loaded move operation (eq. 33)" if loaded else "move operation"
     (x0, y0), a = params.move["centre"], params.move["amplitude"]
+    view = ", in the side view" if params.move.get("side") else ""
     move = (
-        f"move of eq. 33's form fitted to {params.path.name} (centre {x0:.3g}, {y0:.3g} m, "
-        f"amplitude {a:.3g} m; not the paper's path)"
+        f"move of eq. 33's form fitted to {params.path.name}{view} (centre {x0:.3g}, "
+        f"{y0:.3g} m, amplitude {a:.3g} m; not the paper's path)"
     )
     return f"Loaded {move}" if loaded else move
 
@@ -318,10 +330,11 @@ def fit_move(args: argparse.Namespace, outputs: Outputs) -> Failures:
             "and joint limits, however small"
         )
     (x0, y0), a = move["centre"], move["amplitude"]
+    view = "\n# In the side view (x forward, y up): the swing is fixed." if move["side"] else ""
     text = (
         f"# A figure-of-eight of eq. 33's form fitted to {params.path.name}: the paper's\n"
         "# centre and amplitude scaled by its arm (l_12 + l_23), the amplitude halved until\n"
-        "# every sample is within reach and the joint limits. Add to the file.\n"
+        f"# every sample is within reach and the joint limits.{view} Add to the file.\n"
         "move:\n"
         f"  centre: {{value: [{x0:.6g}, {y0:.6g}], unit: m, symbol: '(x0, y0)', "
         "assumption: 'eq. 33 scaled to this machine (excavator fit-move)'}\n"
@@ -497,11 +510,11 @@ def simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
     html = None if args.html is None else outputs.open(args.html)
     reference = partial(_reference, plant.params, args.dt, steps)
     start = reference(0, 1)
-    pieces = _stepper()(
+    pieces = _stepper(plant.params)(
         plant,
         controller,
         reference,
-        start.q[0] + np.radians(args.perturb),
+        start.q[0] + np.radians(args.perturb) * _moving(plant.params),
         start.qd[0],
         steps,
         args.integrator,

@@ -141,11 +141,31 @@ def coriolis_matrix(model: ExcavatorModel, q: np.ndarray, qd: np.ndarray) -> np.
     )
 
 
+def held_swing(
+    model: ExcavatorModel, q: np.ndarray, qd: np.ndarray, tau: np.ndarray
+) -> np.ndarray:
+    """Joint accelerations (rad/s^2) with the swing held still: the boom, stick and bucket
+    rows of M(q) qdd + h(q, qd) = tau solved (CRBA and Pinocchio's nonlinear effects), the
+    swing's acceleration 0 and its torque the joint's reaction. Of one state (4,) or a batch
+    (N, 4), a sample at a time."""
+    qs, qds, taus = _batch(q), _batch(qd), _batch(tau)
+    out = np.zeros_like(qs)
+    for i in range(len(qs)):
+        mass = pin.crba(model.model, model.data, qs[i])  # upper triangle
+        bias = pin.nonLinearEffects(model.model, model.data, qs[i], qds[i])
+        upper = np.triu(mass[1:, 1:])
+        out[i, 1:] = np.linalg.solve(upper + np.triu(upper, 1).T, taus[i, 1:] - bias[1:])
+    return out[0] if np.ndim(q) == 1 else out
+
+
 def forward_dynamics(
     model: ExcavatorModel, q: np.ndarray, qd: np.ndarray, tau: np.ndarray
 ) -> np.ndarray:
     """Joint accelerations (rad/s^2) under joint torques ``tau`` (N m), by ABA: of one state
-    (4,), or of a batch (N, 4) by Pinocchio's batch ABA."""
+    (4,), or of a batch (N, 4) by Pinocchio's batch ABA. On a machine whose swing is fixed
+    (FIXED_SWING), the swing is held: ``held_swing``."""
+    if model.params.swing_fixed:
+        return held_swing(model, q, qd, tau)
     if np.ndim(q) == 1:
         return pin.aba(model.model, model.data, q, qd, tau)
     qdd = pin.abaInParallel(

@@ -87,7 +87,7 @@ from excavator.hydraulics import circuit as circuit_module
 from excavator.hydraulics import flows as circuit_equations
 from excavator.hydraulics.circuit import Circuit, circuit_of
 from excavator.hydraulics.flows import ATMOSPHERE, Flows, chamber_volumes, flows, orifice
-from excavator.machine.parameters import require_spatial
+from excavator.machine.parameters import require_spatial, require_swing
 
 __all__ = [
     "GAMMA",
@@ -425,6 +425,7 @@ def build_hydraulic_engine(
     require_spatial(
         model.params, "the hydraulic engine, which simulates the arm in three dimensions,"
     )
+    require_swing(model.params, "the hydraulic engine")
     circuit = circuit_of(model.params)
     compiler = uncompiled("the hydraulic engine") if compiled else None
     numbers = machine_numbers(model)

@@ -45,7 +45,7 @@ from excavator.engine import symbolic
 from excavator.engine.library import compiled_functions, uncompiled
 from excavator.hydraulics.forces import per_cylinder, piston_areas, relief_forces
 from excavator.kinematics.frames import POINT_FRAMES, WORLD_FROM_PAPER
-from excavator.machine.parameters import require_spatial
+from excavator.machine.parameters import require_spatial, require_swing
 
 __all__ = [
     "CHUNK",
@@ -404,6 +404,7 @@ def build_engine(model: ExcavatorModel, compiled: bool = True, cache: Path | Non
     uncompiled functions, silently. A structure already in the cache is loaded without
     building its expressions, whatever the machine's numbers."""
     require_spatial(model.params, "the engine (a three-dimensional arm)")
+    require_swing(model.params, "the engine")
     compiler = uncompiled("the engine") if compiled else None
     key = structure_key(model)
 

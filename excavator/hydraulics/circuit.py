@@ -231,8 +231,9 @@ class Duty(Frozen):
 def duty(params: Parameters, force: np.ndarray, rate: np.ndarray) -> Duty:
     """Pressures p = F / A_cap (pushing) or |F| / A_ann (pulling) of cylinder forces
     ``force`` (N) at rod speeds ``rate`` (m/s), each (N, 4); flows Q = s A v with s = +1
-    pushing and -1 pulling (v = dl/dt), and power P = F v."""
-    cap, annulus = areas(params)
+    pushing and -1 pulling (v = dl/dt), and power P = F v. An actuator that is not a
+    hydraulic cylinder has NaN pressure and flow: it has none."""
+    cap, annulus = areas(params, lenient=True)
     pushing = force >= 0
     area = np.where(pushing, cap, annulus)
     sign = np.where(pushing, 1.0, -1.0)

@@ -64,14 +64,23 @@ def _six_bar(c: dict[str, float], gamma: tuple[np.ndarray, np.ndarray]) -> dict[
     return {"length": length, "dl_dq": dl_dalpha * dalpha, "closes": closes}
 
 
+def _swing(params: Parameters, pose: Pose) -> tuple[np.ndarray, np.ndarray]:
+    """The swing cylinder's length (m) and dl/dq (m/rad), eqs. 20-21; NaN where the swing is
+    fixed (no swing cylinder: FIXED_SWING)."""
+    if params.swing_fixed:
+        nan = np.full(len(pose.q), np.nan)
+        return nan, nan
+    sw = params.cylinders["swing"]
+    return _triangle(sw["l_0C1"], sw["l_0H1"], *_angle(pose, 0, 1, sw["delta_BA"]))
+
+
 def _lengths(params: Parameters, pose: Pose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Lengths (N, 4) in m, dl_k/dq_k (N, 4) in m/rad, and where the six-bar closes (N,)."""
     c = params.cylinders
-    sw, bm, st, bk = c["swing"], c["boom"], c["stick"], c["bucket"]
-    alpha_ba = _angle(pose, 0, 1, sw["delta_BA"])  # eq. 20
+    bm, st, bk = c["boom"], c["stick"], c["bucket"]
+    l1, j1 = _swing(params, pose)
     alpha_l = _angle(pose, 1, 1, np.pi / 2 - (bm["delta_L1"] - bm["delta_L2"]))  # eq. 22
     alpha_br = _angle(pose, 2, -1, np.pi - (st["delta_BR1"] + st["delta_BR2"]))  # eq. 24
-    l1, j1 = _triangle(sw["l_0C1"], sw["l_0H1"], *alpha_ba)  # eq. 21
     l2, j2 = _triangle(bm["l_1H2"], bm["l_1C2"], *alpha_l)  # eq. 23
     l3, j3 = _triangle(st["l_2C3"], st["l_2H3"], *alpha_br)  # eq. 25
     bucket = _six_bar(bk, _angle(pose, 3, -1, np.pi - (bk["delta_C1"] + bk["delta_C2"])))
@@ -120,6 +129,8 @@ def check_geometry(params: Parameters, samples: int = 2001) -> None:
             f"{where}cylinders.bucket: {error.reason}, inside limits.bucket"
         ) from None
     for k, name in enumerate(CYLINDERS):
+        if name not in params.cylinders:
+            continue
         sign = np.sign(dl_dq[:, k])
         bad = (sign != sign[0]) | (np.abs(dl_dq[:, k]) < DEAD_CENTRE_TOLERANCE)
         if bad.any():

@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from excavator.errors import SingularPoseError
+from excavator.errors import ParameterError, SingularPoseError
 from excavator.hydraulics.cylinders import CYLINDERS, DEAD_CENTRE_TOLERANCE
 from excavator.machine.parameters import Parameters
 
@@ -44,9 +44,18 @@ def cylinder_forces(tau: np.ndarray, dl_dq: np.ndarray) -> np.ndarray:
     return tau / dl_dq
 
 
-def per_cylinder(params: Parameters, key: str) -> np.ndarray:
-    """The parameter file's ``key`` (SI) of each cylinder, (4,): swing, boom, stick, bucket."""
-    return np.array([params.cylinders[c][key] for c in CYLINDERS])
+def per_cylinder(params: Parameters, key: str, lenient: bool = False) -> np.ndarray:
+    """The parameter file's ``key`` (SI) of each cylinder, (4,): swing, boom, stick, bucket;
+    NaN for the swing where it is fixed (no swing cylinder). Where an actuator's kind has no
+    such value (a linear actuator's bore): NaN if ``lenient``, else ParameterError, one line."""
+    for name in CYLINDERS:
+        if name in params.cylinders and key not in params.cylinders[name] and not lenient:
+            raise ParameterError(
+                f"{params.path.name}: this needs the {key} of each cylinder, and "
+                f"cylinders.{name} is a {params.actuator_kind(name)} actuator, which has none "
+                "(its kind must be hydraulic)"
+            )
+    return np.array([params.cylinders.get(c, {}).get(key, np.nan) for c in CYLINDERS])
 
 
 def piston_areas(bore: Any, rod: Any) -> tuple[Any, Any]:
@@ -55,10 +64,11 @@ def piston_areas(bore: Any, rod: Any) -> tuple[Any, Any]:
     return np.pi * bore**2 / 4, np.pi * (bore**2 - rod**2) / 4
 
 
-def areas(params: Parameters) -> tuple[np.ndarray, np.ndarray]:
+def areas(params: Parameters, lenient: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """Cap-side and rod-side (annulus) piston areas (m^2), each (4,): swing, boom, stick,
-    bucket."""
-    return piston_areas(per_cylinder(params, "bore"), per_cylinder(params, "rod"))
+    bucket (NaN where there is no hydraulic cylinder, if ``lenient``: ``per_cylinder``)."""
+    bore, rod = (per_cylinder(params, key, lenient) for key in ("bore", "rod"))
+    return piston_areas(bore, rod)
 
 
 def piston_force(p_a: Any, p_b: Any, cap: Any, annulus: Any) -> Any:

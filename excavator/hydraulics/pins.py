@@ -27,14 +27,13 @@ def _azimuth(angle: float) -> np.ndarray:
 
 
 def local_pins(params: Parameters, q: np.ndarray) -> dict[str, tuple[str, np.ndarray]]:
-    """Each pin point as (link it is fixed to, position (N, 3) in that link's frame)."""
-    n, c, d = len(q), params.cylinders, params.drawing
+    """Each pin point as (link it is fixed to, position (N, 3) in that link's frame); a
+    fixed swing (no swing cylinder) has no C1 and H1."""
+    n, c = len(q), params.cylinders
     ones = np.ones((n, 1))
-    sw, bm, st, bk = c["swing"], c["boom"], c["stick"], c["bucket"]
+    bm, st, bk = c["boom"], c["stick"], c["bucket"]
     chain = params.chain
     foot = chain["l_01"] * _dir(chain["delta_L3"])
-    azimuth_h1 = d["swing_H1"]
-    azimuth_c1 = azimuth_h1 - sw["delta_BA"]  # eq. 20: angle C1-0-H1 = theta1 + delta_BA
     boom_h2, stick_c3 = bm["delta_L2"], np.pi - st["delta_BR1"]  # the deltas as drawn
     psi_c2 = boom_h2 - np.pi / 2 + bm["delta_L1"] - bm["delta_L2"]  # eq. 22
     phi_h3 = stick_c3 - np.pi + st["delta_BR1"] + st["delta_BR2"]  # eq. 24
@@ -45,8 +44,7 @@ def local_pins(params: Parameters, q: np.ndarray) -> dict[str, tuple[str, np.nda
     b2_stick = tip + bk["l_3B2"] * _dir(q[:, 3] + bk["delta_C2"])  # B2 in the stick frame
     h4 = _h4(b1, b2_stick, bk["l_B1H4"], bk["l_B2H4"])
     return {
-        "C1": ("inertial", ones * (sw["l_0C1"] * _azimuth(azimuth_c1))),
-        "H1": ("base", ones * (sw["l_0H1"] * _azimuth(azimuth_h1))),
+        **_swing_pins(params, ones),
         "C2": ("base", ones * (foot + bm["l_1C2"] * _dir(psi_c2))),
         "H2": ("boom", ones * (bm["l_1H2"] * _dir(boom_h2))),
         "C3": ("boom", ones * (boom_tip + st["l_2C3"] * _dir(stick_c3))),
@@ -55,6 +53,18 @@ def local_pins(params: Parameters, q: np.ndarray) -> dict[str, tuple[str, np.nda
         "B1": ("stick", ones * b1),
         "H4": ("stick", h4),
         "B2": ("bucket", ones * (bk["l_3B2"] * _dir(bk["delta_C2"]))),
+    }
+
+
+def _swing_pins(params: Parameters, ones: np.ndarray) -> dict[str, tuple[str, np.ndarray]]:
+    """The swing cylinder's pins, C1 on the house and H1 on the bracket (none if fixed)."""
+    if params.swing_fixed:
+        return {}
+    sw, azimuth_h1 = params.cylinders["swing"], params.drawing["swing_H1"]
+    azimuth_c1 = azimuth_h1 - sw["delta_BA"]  # eq. 20: angle C1-0-H1 = theta1 + delta_BA
+    return {
+        "C1": ("inertial", ones * (sw["l_0C1"] * _azimuth(azimuth_c1))),
+        "H1": ("base", ones * (sw["l_0H1"] * _azimuth(azimuth_h1))),
     }
 
 

@@ -74,7 +74,8 @@ def _points(params: Parameters, q: np.ndarray) -> dict[str, np.ndarray]:
     points = {
         name: p[0, :2] for name, p in pin_points(params, side).items() if name not in ("C1", "H1")
     }  # the swing cylinder is in the plan view
-    points["0"] = np.zeros(2)
+    if not params.swing_fixed:  # a fixed swing has no point 0 (FIXED_SWING)
+        points["0"] = np.zeros(2)
     for k, link in enumerate(("boom", "stick", "bucket"), start=1):
         points[str(k)] = poses[link][1][0, :2]
     rotation, origin = poses["bucket"]
@@ -199,9 +200,12 @@ def side_view(params: Parameters, q: np.ndarray) -> Any:
 
     plt.rcParams["svg.fonttype"] = "none"  # text stays text: the labels can be read back
     points = _points(params, np.asarray(q, dtype=float))
-    fig, (side, plan) = plt.subplots(1, 2, figsize=(16, 8), width_ratios=[3, 1])
+    if params.swing_fixed:  # no swing to show in a plan view
+        fig, side = plt.subplots(figsize=(12, 8))
+    else:
+        fig, (side, plan) = plt.subplots(1, 2, figsize=(16, 8), width_ratios=[3, 1])
     for body, names in _BODIES.items():
-        outline = np.array([points[n] for n in names])
+        outline = np.array([points[n] for n in names if n in points])
         side.fill(*outline.T, color=_YELLOW, alpha=0.35, lw=1.5, ec="#b07d00", label=body)
     for k in (2, 3, 4):
         ends = np.column_stack([points[f"C{k}"], points[f"H{k}"]])
@@ -226,6 +230,8 @@ def side_view(params: Parameters, q: np.ndarray) -> Any:
             weight="bold" if joint else "normal",
         )
     for i, (symbol, (a, b)) in enumerate(LENGTHS.items()):
+        if a not in points or b not in points:
+            continue  # the swing's, in the plan view, or a fixed swing's
         _dimension(
             side,
             points[a],
@@ -234,21 +240,38 @@ def side_view(params: Parameters, q: np.ndarray) -> Any:
             _value(params, symbol),
             0.035 * (1 + i % 3) * (1 if i % 2 else -1),
         )
-    for symbol in ANGLES:
-        _arc(side, points, symbol, _value(params, symbol))
+    for symbol, (vertex, *_) in ANGLES.items():
+        if vertex in points:
+            _arc(side, points, symbol, _value(params, symbol))
     if params.whole_machine is not None:
         _whole_machine(side, params.whole_machine)
+    elif params.ground is not None:
+        _ground(side, points, params.ground)
     degrees = ", ".join(f"{math.degrees(x):.1f}" for x in q)
+    joints = "1-4" if params.swing_fixed else "0-4"
     side.set(
         aspect="equal",
         xlabel="x [m] (forward)",
         ylabel="y [m] (up)",
-        title=f"{params.path.name}: side view at θ = ({degrees}) deg (joints 0-4 red, pins black)",
+        title=f"{params.path.name}: side view at θ = ({degrees}) deg (joints {joints} red, "
+        "pins black)",
     )
     side.grid(alpha=0.2)
-    _plan(plan, params, float(q[0]))
+    if not params.swing_fixed:
+        _plan(plan, params, float(q[0]))
     fig.tight_layout()
     return fig
+
+
+def _ground(ax: Any, points: dict[str, np.ndarray], ground: float) -> None:
+    """The ground line, ``ground`` (m) above the boom foot (point 1), under the drawing."""
+    xs = np.array([p[0] for p in points.values()])
+    height = points["1"][1] + ground
+    ax.plot([xs.min() - 0.3, xs.max() + 0.3], [height, height], color="#7a5230", lw=2)
+    ax.annotate(
+        f"ground, {-ground:.3f} m below point 1", (xs.min() - 0.3, height), xytext=(0, -12),
+        textcoords="offset points", fontsize=8, color="#7a5230",
+    )
 
 
 def _whole_machine(ax: Any, w: dict[str, Any]) -> None:

@@ -82,6 +82,7 @@ class Report:
     duty: Duty
     feasibility: Feasibility
     stability: Stability | None = None
+    absent: frozenset[str] = frozenset()
 
     @classmethod
     def of(
@@ -91,7 +92,24 @@ class Report:
         stability: Callable[[Operation], Stability] | None = None,
     ) -> Report:
         load = duty(params, op.force, op.rate)
-        return cls(op, load, feasibility(params, op, load), stability and stability(op))
+        flags = feasibility(params, op, load)
+        return cls(op, load, flags, stability and stability(op), absent_columns(params))
+
+
+def absent_columns(params: Parameters) -> frozenset[str]:
+    """The columns a machine has no value for, written empty (CSV), null (JSON) or "—": a
+    fixed swing's cylinder (FIXED_SWING), the pressures and flows of an actuator that is not
+    a hydraulic cylinder, and the relief and toggle limits of a file without a circuit."""
+    out: set[str] = set()
+    for k, name in enumerate(CYLINDERS, start=1):
+        if name not in params.cylinders:
+            out |= {f"{c}{k}" for c in ("length", "force", *_CIRCUIT)}
+            out |= {f"{flag}_excess{k}" for flag in _FLAGS}
+        elif params.actuator_kind(name) != "hydraulic":
+            out |= {f"pressure{k}", f"flow{k}", f"relief_excess{k}"}
+    if params.circuit is None:
+        out |= {f"{flag}_excess{k}" for flag in ("relief", "toggle") for k in range(1, 5)}
+    return frozenset(out)
 
 
 def _matrix(report: Report) -> np.ndarray:
@@ -105,14 +123,21 @@ def _matrix(report: Report) -> np.ndarray:
     if margin is not None:
         columns += [margin.cop, margin.margin]
     return _finite(
-        np.column_stack(columns), COLUMNS + (STABILITY_COLUMNS if margin is not None else ())
+        np.column_stack(columns),
+        COLUMNS + (STABILITY_COLUMNS if margin is not None else ()),
+        report.absent,
     )
 
 
-def _finite(matrix: np.ndarray, columns: tuple[str, ...]) -> np.ndarray:
+def _finite(
+    matrix: np.ndarray, columns: tuple[str, ...], absent: frozenset[str] = frozenset()
+) -> np.ndarray:
     """``matrix``, or ExcavatorError naming the first sample (by its time) and column that
-    is not finite: an overflow of the inputs, never written as NaN or Infinity."""
+    is not finite: an overflow of the inputs, never written as NaN or Infinity. The
+    ``absent`` columns (``absent_columns``) are NaN by design: their values do not exist."""
     bad = ~np.isfinite(matrix)
+    if absent:
+        bad[:, [j for j, name in enumerate(columns) if name in absent]] = False
     if bad.any():
         i, j = map(int, np.argwhere(bad)[0])
         raise ExcavatorError(
@@ -173,6 +198,7 @@ class Totals:
         self._broken: dict[tuple[str, int], list[float]] = {}
         self.lowest_margin: tuple[float, float] | None = None  # (m, at t in s)
         self._tipped: Violation | None = None
+        self.circuit = True  # whether the machine has relief and toggle limits to check
 
     def add_peaks(self, op: Operation) -> None:
         for k, (push, pull) in enumerate(self.peaks):
@@ -254,7 +280,8 @@ def _csv_rows(matrix: np.ndarray) -> Iterator[str]:
     row = ",".join(["%.12g"] * matrix.shape[1]) + "\n"
     for start in range(0, len(matrix), _BLOCK):
         block = matrix[start : start + _BLOCK]
-        yield (row * len(block)) % tuple(block.ravel().tolist())
+        text = (row * len(block)) % tuple(block.ravel().tolist())
+        yield text.replace("nan", "")  # an absent value (absent_columns): an empty field
 
 
 class _Json:
@@ -267,8 +294,9 @@ class _Json:
         for start in range(0, len(matrix), _BLOCK):
             parts = []
             for row in matrix[start : start + _BLOCK]:
+                values = (None if math.isnan(x) else x for x in map(float, row))  # absent: null
                 text = json.dumps(
-                    dict(zip(self.columns, map(float, row), strict=True)), indent=1, allow_nan=False
+                    dict(zip(self.columns, values, strict=True)), indent=1, allow_nan=False
                 )
                 parts.append(("[\n" if self.first else ",\n") + " " + text.replace("\n", "\n "))
                 self.first = False
@@ -337,13 +365,14 @@ def _human_rows(report: Report) -> list[list[str]]:
         columns.append((report.stability.margin[:, None], 3, 1.0))
     rows = []
     for i in range(len(op.t)):
-        cells = [f"{x * scale:.{digits}f}" for values, digits, scale in columns for x in values[i]]
+        cells = [_fmt(x, digits, scale) for values, digits, scale in columns for x in values[i]]
         rows.append([*cells, _flags(report, i)])
     return rows
 
 
 def _fmt(x: float | None, digits: int, scale: float = 1.0) -> str:
-    return "—" if x is None else f"{x * scale:.{digits}f}"
+    """``x`` times ``scale`` to ``digits`` decimals; "—" where there is no value (None, NaN)."""
+    return "—" if x is None or math.isnan(x) else f"{x * scale:.{digits}f}"
 
 
 _SUMMARY_HEADER = [
@@ -472,7 +501,12 @@ def table_text(
     return out.getvalue().rstrip("\n")
 
 
-def _feasibility_text(violations: list[Violation]) -> str:
+def _feasibility_text(violations: list[Violation], circuit: bool = True) -> str:
+    if not violations and not circuit:
+        return (
+            "Feasible: every actuator within its stroke (no relief or toggle to check: the "
+            "file has no circuit)."
+        )
     if not violations:
         return "Feasible: every cylinder within its stroke, below relief and clear of toggle."
     return "Infeasible:\n" + "\n".join(f"- {v.describe()}" for v in violations)
@@ -556,8 +590,12 @@ def write_report(
     if stability is not None:
         columns, header = COLUMNS + STABILITY_COLUMNS, [*_HEADER[:-1], _MARGIN_HEADER, "flags"]
         human = [*_REPORT_COLUMNS, _MARGIN, _FLAGS_COLUMN]
-    fit = None if layout is None else _Fit(human, REPORT_DEFAULTS, layout)
+    defaults = REPORT_DEFAULTS
+    if {f"pressure{k}" for k in range(1, 5)} <= absent_columns(params):  # no pressures
+        defaults = {width: tuple(g for g in d if g != "pressure") for width, d in defaults.items()}
+    fit = None if layout is None else _Fit(human, defaults, layout)
     totals, writer = Totals(), _Writer(stream, fmt, columns, header, title, fit)
+    totals.circuit = params.circuit is not None
     for op in pieces:
         report = Report.of(params, op, stability)
         writer.add(_matrix(report), partial(_human_rows, report))
@@ -583,7 +621,7 @@ def _summary(totals: Totals, markdown: bool, width: int | None = None) -> str:
             f"Lowest stability margin: {low:.3f} m at t = {at:.3f} s (the centre of pressure's "
             "distance inside the support polygon).\n"
         )
-    text = f"{margin}{_feasibility_text(totals.violations)}"
+    text = f"{margin}{_feasibility_text(totals.violations, totals.circuit)}"
     if width is not None:
         summary, text = fitted(summary, width), fitted(text, width)
     return (
@@ -595,11 +633,13 @@ def _summary(totals: Totals, markdown: bool, width: int | None = None) -> str:
 
 def _simulation_matrix(sim: Simulation, margin: Stability | None) -> np.ndarray:
     columns = [sim.t, sim.q, sim.qd, sim.force, sim.error]
+    absent = absent_columns(sim.plant.params)
     if margin is None:
-        return _finite(np.column_stack(columns), SIMULATION_COLUMNS)
+        return _finite(np.column_stack(columns), SIMULATION_COLUMNS, absent)
     return _finite(
         np.column_stack([*columns, margin.cop, margin.margin]),
         SIMULATION_COLUMNS + STABILITY_COLUMNS,
+        absent,
     )
 
 
@@ -626,7 +666,7 @@ def _simulation_rows(
         [
             f"{sim.t[i]:.3f}",
             *(f"{np.degrees(x):.3f}" for x in sim.q[i]),
-            *(f"{f / 1e3:.3f}" for f in sim.force[i]),
+            *(_fmt(f, 3, 1e-3) for f in sim.force[i]),
             f"{1e3 * sim.error[i]:.4f}",
             *([] if margin is None else [f"{margin.margin[i]:.3f}"]),
         ]

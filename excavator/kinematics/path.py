@@ -12,7 +12,14 @@ if TYPE_CHECKING:
 
 from excavator.frozen import Frozen
 
-__all__ = ["BUCKET_PITCH", "MOVE_PERIOD", "PathSamples", "fitted_move", "move_path"]
+__all__ = [
+    "BUCKET_PITCH",
+    "MOVE_PERIOD",
+    "PathSamples",
+    "fitted_move",
+    "machine_move",
+    "move_path",
+]
 
 
 MOVE_PERIOD = 3.0
@@ -61,17 +68,35 @@ def move_path(t: np.ndarray, move: dict[str, Any] | None = None) -> PathSamples:
     x3 = 0.40 sin(4 pi t / 3) + 2, y3 = 0.76, z3 = 0.40 cos(2 pi t / 3), in m, t in s; or,
     for a parameter file's ``move`` section (a figure-of-eight of eq. 33's form fitted to
     another machine, ``fitted_move``), its ``centre`` (x0, y0) and ``amplitude`` in place of
-    (2, 0.76) and 0.40.
+    (2, 0.76) and 0.40. A move with ``side`` true (a machine whose swing is fixed) is drawn
+    in the side view: x3 as above, y3 = y0 + a cos(2 pi t / 3), z3 = 0.
     """
     x0, y0, a = (_X0, _Y0, _AMPLITUDE) if move is None else (*move["centre"], move["amplitude"])
     t = np.asarray(t, dtype=float)
     sz, cz = np.sin(_OMEGA_Z * t), np.cos(_OMEGA_Z * t)
     sx, cx = 2 * sz * cz, 1 - 2 * sz * sz  # omega_x = 2 omega_z: double angles
     zero = np.zeros_like(t)
-    p = _columns(a * sx + x0, zero + y0, a * cz)
-    pd = _columns(a * _OMEGA_X * cx, zero, -a * _OMEGA_Z * sz)
-    pdd = _columns(-a * _OMEGA_X**2 * sx, zero, -a * _OMEGA_Z**2 * cz)
-    return PathSamples(t, p, pd, pdd)
+    p = [a * sx + x0, zero + y0, a * cz]
+    pd = [a * _OMEGA_X * cx, zero, -a * _OMEGA_Z * sz]
+    pdd = [-a * _OMEGA_X**2 * sx, zero, -a * _OMEGA_Z**2 * cz]
+    if move is not None and move.get("side"):  # in the side view: z's term moves to y
+        p, pd, pdd = [p[0], p[2] + y0, zero], [pd[0], pd[2], zero], [pdd[0], pdd[2], zero]
+    return PathSamples(t, _columns(*p), _columns(*pd), _columns(*pdd))
+
+
+def machine_move(params: Parameters) -> dict[str, Any] | None:
+    """The move of ``params`` for ``move_path``: its ``move`` section, or None for the
+    paper's path (eq. 33), which swings the boom and so needs a swing (ParameterError, one
+    line, on a machine whose swing is fixed)."""
+    if params.move is None and params.swing_fixed:
+        from excavator.errors import ParameterError
+
+        raise ParameterError(
+            f"{params.path.name}: the move operation (eq. 33) swings the boom, and this "
+            "machine's swing is fixed: add a move section of its own (excavator fit-move "
+            "writes one, in the side view)"
+        )
+    return params.move
 
 
 PAPER_ARM = 2.07 + 1.05
@@ -100,6 +125,7 @@ def fitted_move(params: Parameters, samples: int = 301) -> dict[str, Any] | None
         amplitude = _AMPLITUDE * scale
         for _ in range(8):
             move = {"centre": [float(c) for c in centre], "amplitude": amplitude}
+            move["side"] = params.swing_fixed
             if np.isfinite(inverse_pose(params, move_path(t, move).p, strict=False).q).all():
                 key = (-amplitude, float(np.hypot(dx, dy)))
                 if best is None or key < best[:2]:

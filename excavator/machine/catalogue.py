@@ -43,6 +43,18 @@ MACHINES = (
         "the relief pressure, joint limits, hydraulic circuit and whole machine: each value a "
         "labelled assumption of the file, with its reason or source",
     ),
+    ShippedMachine(
+        "exact",
+        ("exact.yaml",),
+        "the eXact project's planar model of a Volvo ECR25 Electric front with electric "
+        "linear actuators (not the catalogue ECR25)",
+        "GitHub xuexianlim/eXactMPC: Python/excavatorConstants.py at commit 37ded62c (points, "
+        "masses, centres of mass, pitch inertias, ground) and MATLAB/simulation.m at commit "
+        "b118d750 (actuator and joint ranges)",
+        "the boom swing (fixed), inertia about all but the pitch axis, the actuators' force "
+        "model (kind linear: no bore, rod or relief), the circuit, bucket section, soil, whole "
+        "machine and linkage masses: absent, not assumed; the move is fitted (fit-move)",
+    ),
 )
 """Every shipped machine; the first is the default."""
 

@@ -39,6 +39,7 @@ __all__ = [
     "load_parameters",
     "require_bucket",
     "require_spatial",
+    "require_swing",
     "urdf_dir",
 ]
 
@@ -150,7 +151,13 @@ _LINK = {
     "com_side": _SIGN,
     "inertia": _INERTIA,
 }
-_CYLINDER = {**_fields(_DIAMETER, "bore", "rod"), **_fields(_LENGTH, "min_length", "max_length")}
+_STROKE = _fields(_LENGTH, "min_length", "max_length")
+_CYLINDER = {**_fields(_DIAMETER, "bore", "rod"), **_STROKE}
+ACTUATOR_KINDS = {"hydraulic": _CYLINDER, "linear": _STROKE}
+"""What each kind of actuator (``cylinders.NAME.kind``, default ``hydraulic``) gives beside its
+pins: a hydraulic cylinder its bore and rod (m) and its stroke as its shortest and longest
+pin-to-pin lengths (m); a linear actuator of no stated kind (an electric one, say) its stroke
+alone, so that nothing about pressures is asked of it."""
 _SCHEMA: dict[str, Any] = {
     "gravity": (_POSITIVE, "m/s^2"),
     "chain": {**_fields(_LENGTH, "l_01", "l_12", "l_23", "l_34"), "delta_L3": _ANGLE},
@@ -259,8 +266,10 @@ OPTIONAL_SECTIONS = (
     "bucket",
     "soil",
     "move",
+    "circuit",
 )
-"""Sections a parameter file may leave out: ``hydraulics``, the circuit that only
+"""Sections a parameter file may leave out: ``circuit``, the relief pressure and the toggle
+threshold of hydraulic cylinders; ``hydraulics``, the circuit that only
 ``--actuation hydraulic`` needs, and ``whole_machine``, the undercarriage, blade, house,
 counterweight and operator that tipping and the stability margin need, and
 ``linkage_masses``, the six-bar links' and the cylinders' masses of ``--linkage-masses``, and
@@ -327,8 +336,7 @@ class Parameters:
     cylinders: dict[str, dict[str, float]]
     bucket: dict[str, float] | None
     soil_density: float | None
-    relief_pressure: float
-    toggle_threshold: float
+    circuit: dict[str, float] | None
     limits: dict[str, tuple[float, float]]
     drawing: dict[str, float]
     hydraulics: dict[str, Any] | None = None
@@ -337,11 +345,42 @@ class Parameters:
     ground: float | None = None
     planar_links: tuple[str, ...] = ()
     move: dict[str, Any] | None = None
+    kinds: dict[str, str] | None = None
 
     def __repr__(self) -> str:
         optional = [s for s in OPTIONAL_SECTIONS[:4] if getattr(self, s) is not None]
         extra = f", with {', '.join(optional)}" if optional else ""
         return f"Parameters({self.path.name}{extra})"
+
+    @property
+    def swing_fixed(self) -> bool:
+        """Whether the boom does not swing on the house (FIXED_SWING): no swing cylinder."""
+        return "swing" not in self.cylinders
+
+    @property
+    def relief_pressure(self) -> float:
+        """The main relief pressure (Pa), ``circuit.relief_pressure``: an assumption of the
+        paper's file. ParameterError, one line, where the file has no circuit."""
+        return self._circuit("relief_pressure")
+
+    @property
+    def toggle_threshold(self) -> float:
+        """``circuit.toggle_threshold`` (m/rad): the |dl/dq| under which a cylinder is flagged
+        as near toggle. ParameterError, one line, where the file has no circuit."""
+        return self._circuit("toggle_threshold")
+
+    def _circuit(self, key: str) -> float:
+        if self.circuit is None:
+            raise ParameterError(
+                f"{self.path.name}: this needs circuit.{key}, and the file has no circuit "
+                "section (the relief pressure and toggle threshold of hydraulic cylinders)"
+            )
+        return self.circuit[key]
+
+    def actuator_kind(self, name: str) -> str:
+        """The kind of the actuator ``name`` (ACTUATOR_KINDS): ``hydraulic`` unless the file
+        says otherwise."""
+        return (self.kinds or {}).get(name, "hydraulic")
 
     @property
     def lower_limits(self) -> np.ndarray:
@@ -464,29 +503,136 @@ def require_spatial(params: Parameters, what: str) -> None:
         )
 
 
+FIXED_SWING = (
+    "A machine whose boom does not swing on its house has no swing cylinder: its file leaves "
+    "out cylinders.swing, limits.swing, the swing pin (chain.l_01 and delta_L3) and drawing, "
+    "and may leave out links.base. The swing joint is then held at 0, the boom foot (point 1) "
+    "on its axis; the bracket's mass, if given, rides on the house."
+)
+"""What a fixed swing means (``Parameters.swing_fixed``)."""
+_SWING_ONLY = (("limits", "swing"), ("chain", "l_01"), ("chain", "delta_L3"), ("drawing", ""))
+
+
+def _kinds(raw: dict[str, Any]) -> tuple[dict[str, Any], dict[str, str]]:
+    """``raw`` with each actuator's ``kind`` taken out, and the kinds (ACTUATOR_KINDS)."""
+    cylinders = raw.get("cylinders")
+    if not isinstance(cylinders, dict):
+        return raw, {}
+    kinds, out = {}, dict(cylinders)
+    for name, actuator in cylinders.items():
+        if not isinstance(actuator, dict):
+            continue
+        kind = actuator.get("kind", "hydraulic")
+        if kind not in ACTUATOR_KINDS:
+            raise ParameterError(
+                f"cylinders.{short(name, quote=False)}.kind: unknown actuator kind "
+                f"{short(kind)} (one of {', '.join(ACTUATOR_KINDS)})"
+            )
+        kinds[str(name)] = kind
+        out[name] = {k: v for k, v in actuator.items() if k != "kind"}
+    return {**raw, "cylinders": out}, kinds
+
+
+def _schema(raw: dict[str, Any], kinds: dict[str, str]) -> dict[str, Any]:
+    """The schema that ``raw`` must meet: each actuator's fields by its kind, and a fixed
+    swing's sections left out (FIXED_SWING)."""
+    schema = dict(_SCHEMA)
+    schema["cylinders"] = {
+        name: {
+            **{k: v for k, v in fields.items() if k not in _CYLINDER},
+            **ACTUATOR_KINDS[kinds.get(name, "hydraulic")],
+        }
+        for name, fields in _SCHEMA["cylinders"].items()
+    }
+    cylinders = raw.get("cylinders")
+    if not isinstance(cylinders, dict) or "swing" in cylinders:
+        return schema
+    for section, key in _SWING_ONLY:
+        given = raw.get(section)
+        if isinstance(given, dict) and (key in given or not key):
+            raise ParameterError(
+                f"{section}{'.' + key if key else ''}: the swing is fixed (cylinders has no "
+                "swing), so leave this out, or give cylinders.swing"
+            )
+    schema["cylinders"].pop("swing")
+    schema["limits"] = {k: v for k, v in schema["limits"].items() if k != "swing"}
+    schema["chain"] = {k: v for k, v in schema["chain"].items() if k not in ("l_01", "delta_L3")}
+    schema.pop("drawing")
+    links = raw.get("links")
+    if isinstance(links, dict) and "base" not in links:
+        schema["links"] = {k: v for k, v in schema["links"].items() if k != "base"}
+    return schema
+
+
+_MASSLESS = Link(0.0, 0.0, 0.0, 1, np.zeros((3, 3)))
+_FIXED_SOURCE = {
+    "chain": {"l_01": 0.0, "delta_L3": 0.0},
+    "limits": {"swing": [0.0, 0.0]},
+    "links": {"base": {"mass": 0.0, "com_distance": 0.0, "com_angle": 0.0, "com_side": 1}},
+}
+"""What the xacro reads of a fixed swing: point 1 on the swing axis, the joint held at 0,
+a massless bracket (unless the file gives its mass)."""
+
+
+def _fix_swing(values: dict[str, Any], source: dict[str, Any]) -> None:
+    """Fill in, in place, what a fixed swing means (FIXED_SWING) for the xacro and the model."""
+    values["chain"].update(l_01=0.0, delta_L3=0.0)
+    values["limits"] = {"swing": (0.0, 0.0), **values["limits"]}
+    values["drawing"] = {}
+    for section, fields in _FIXED_SOURCE.items():
+        for key, value in fields.items():
+            if key in source[section]:
+                continue
+            if isinstance(value, dict):
+                value = {k: {"value": v} for k, v in value.items()}
+                value["inertia"] = {"value": [0.0] * 6}
+            else:
+                value = {"value": value}
+            source[section] = {key: value, **source[section]}
+
+
+def require_swing(params: Parameters, what: str) -> None:
+    """One line where ``what`` needs the swing cylinder of a machine whose swing is fixed
+    (FIXED_SWING)."""
+    if params.swing_fixed:
+        raise ParameterError(
+            f"{params.path.name}: {what} needs the swing cylinder, and this machine's swing is "
+            "fixed (its file has no cylinders.swing)"
+        )
+
+
 def _build(path: Path, raw: dict[str, Any]) -> Parameters:
     if raw.get("schema") != SCHEMA_VERSION:
         raise ParameterError(f"schema: must be {SCHEMA_VERSION!r}, got {short(raw.get('schema'))}")
     raw, planar = _planar(raw)
-    values = _section(_SCHEMA, {k: v for k, v in raw.items() if k != "schema"}, "")
-    links = {name: _link(values["links"][name], f"links.{name}") for name in LINK_NAMES}
+    raw, kinds = _kinds(raw)
+    schema = _schema(raw, kinds)
+    values = _section(schema, {k: v for k, v in raw.items() if k != "schema"}, "")
+    source = _source(schema, raw)
+    if "swing" not in values["cylinders"]:
+        _fix_swing(values, source)
+    links = {
+        name: _link(values["links"][name], f"links.{name}") if name in values["links"] else _MASSLESS
+        for name in LINK_NAMES
+    }
     for name, cylinder in values["cylinders"].items():
         _check_cylinder(cylinder, f"cylinders.{name}")
     if "hydraulics" in values:
+        if "circuit" not in values:
+            raise ParameterError("hydraulics: the circuit needs circuit.relief_pressure too")
         _check_hydraulics(values["hydraulics"], values["circuit"]["relief_pressure"])
     if "whole_machine" in values:
         _check_whole_machine(values["whole_machine"])
     return Parameters(
         path=path,
-        source=_source(_SCHEMA, raw),
+        source=source,
         gravity=values["gravity"],
         chain=values["chain"],
         links=links,
         cylinders=values["cylinders"],
         bucket=values.get("bucket"),
         soil_density=values["soil"]["density"] if "soil" in values else None,
-        relief_pressure=values["circuit"]["relief_pressure"],
-        toggle_threshold=values["circuit"]["toggle_threshold"],
+        circuit=values.get("circuit"),
         limits=values["limits"],
         drawing=values["drawing"],
         hydraulics=values.get("hydraulics"),
@@ -494,7 +640,10 @@ def _build(path: Path, raw: dict[str, Any]) -> Parameters:
         linkage_masses=values.get("linkage_masses"),
         ground=values.get("ground"),
         planar_links=planar,
-        move=values.get("move"),
+        move={**values["move"], "side": "swing" not in values["cylinders"]}
+        if "move" in values
+        else None,
+        kinds=kinds,
     )
 
 
@@ -609,7 +758,7 @@ def _convert(kind: str, raw: Any, where: str, unit: str = "") -> Any:
 
 
 def _check_cylinder(cylinder: dict[str, float], where: str) -> None:
-    if not cylinder["rod"] < cylinder["bore"]:
+    if "rod" in cylinder and not cylinder["rod"] < cylinder["bore"]:
         raise ParameterError(
             f"{where}.rod: the rod ({cylinder['rod'] * 1e3:g} mm) must be "
             f"thinner than the bore ({cylinder['bore'] * 1e3:g} mm)"

@@ -122,16 +122,27 @@ def _points(raw: Any, where: str) -> dict[str, dict[str, np.ndarray]]:
     if unknown:
         raise ParameterError(f"{where}.{unknown[0][:40]}: unknown body")
     bodies = {}
+    fixed = "swing" not in raw
     for body, names in BODIES.items():
         given = raw.get(body)
+        if body == "swing" and fixed:
+            continue
         if not isinstance(given, dict):
             raise ParameterError(f"{where}.{body}: missing body (its points: {', '.join(names)})")
         if body == "bracket":
             given = {k: v for k, v in given.items() if k not in BRACKET_FRAME}
+            names = names[1:] if fixed else names
+            if fixed and "swing_pin" in given:
+                raise ParameterError(
+                    f"{where}.bracket.swing_pin: the swing is fixed (no swing body), so it "
+                    "has no swing pin; leave it out, or draw the swing"
+                )
         extra = sorted(set(map(str, given)) - set(names))
         if extra:
             raise ParameterError(f"{where}.{body}.{extra[0][:40]}: unknown point")
         bodies[body] = {n: _point(given.get(n), f"{where}.{body}.{n}") * scale for n in names}
+    if fixed:  # FIXED_SWING: point 0 on point 1
+        bodies["bracket"]["swing_pin"] = bodies["bracket"]["boom_pin"]
     return bodies
 
 
@@ -189,15 +200,17 @@ class _Body:
         names: tuple[str, ...],
         where: str,
         angle: float | None = None,
+        chord: bool = True,
     ) -> None:
         """``angle`` (rad) is the frame's rotation on the drawing where it is not the chord's
-        from the joint to the next (the bracket's and the swing's, declared)."""
+        from the joint to the next (the bracket's and the swing's, declared); ``chord``
+        False lets the two coincide (a fixed swing's bracket)."""
         joint, after = points[names[0]], points[names[1]]
-        chord = after - joint
-        self.length = float(np.hypot(*chord))
-        if self.length < 1e-6:
+        chord_vector = after - joint
+        self.length = float(np.hypot(*chord_vector))
+        if chord and self.length < 1e-6:
             raise ParameterError(f"{where}.{names[1]}: coincides with {names[0]}")
-        self.joint, self.angle = joint, (_angle(chord) if angle is None else angle)
+        self.joint, self.angle = joint, (_angle(chord_vector) if angle is None else angle)
         self.local = {n: self.to_local(p) for n, p in points.items()}
 
     def to_local(self, point: np.ndarray) -> np.ndarray:
@@ -215,13 +228,13 @@ class _Body:
 def _geometry(bodies: dict[str, dict[str, np.ndarray]], tilt: float, where: str) -> dict[str, Any]:
     """The paper's chain, cylinder triangles and drawing of the bodies' points, the bracket's
     drawing rotated by ``tilt`` (rad) from the machine's frame."""
-    swing = _Body(bodies["swing"], ("axis", "H1"), f"{where}.swing", angle=0.0)
-    bracket = _Body(bodies["bracket"], ("swing_pin", "boom_pin"), f"{where}.bracket", angle=tilt)
+    fixed = "swing" not in bodies
+    bracket = _Body(
+        bodies["bracket"], ("swing_pin", "boom_pin"), f"{where}.bracket", tilt, chord=not fixed
+    )
     boom = _Body(bodies["boom"], BODIES["boom"], f"{where}.boom")
     stick = _Body(bodies["stick"], BODIES["stick"], f"{where}.stick")
     bucket = _Body(bodies["bucket"], BODIES["bucket"], f"{where}.bucket")
-    l_0C1, az_c1 = swing.polar("C1")
-    l_0H1, az_h1 = swing.polar("H1")
     l_01, delta_l3 = bracket.polar("boom_pin")
     l_1C2, psi_c2 = bracket.polar("C2", "boom_pin")
     l_1H2, delta_l2 = boom.polar("H2")
@@ -236,7 +249,7 @@ def _geometry(bodies: dict[str, dict[str, np.ndarray]], tilt: float, where: str)
         name: _Body(bodies[name], BODIES[name], f"{where}.{name}").length
         for name in ("link_B1H4", "link_B2H4")
     }
-    return {
+    geometry: dict[str, Any] = {
         "chain": {
             "l_01": l_01,
             "delta_L3": delta_l3,
@@ -245,7 +258,6 @@ def _geometry(bodies: dict[str, dict[str, np.ndarray]], tilt: float, where: str)
             "l_34": bucket.length,
         },
         "cylinders": {
-            "swing": {"l_0C1": l_0C1, "l_0H1": l_0H1, "delta_BA": az_h1 - az_c1},
             "boom": {
                 "l_1C2": l_1C2,
                 "l_1H2": l_1H2,
@@ -269,9 +281,18 @@ def _geometry(bodies: dict[str, dict[str, np.ndarray]], tilt: float, where: str)
                 "delta_C3": math.pi - delta_c1 - c4,
             },
         },
-        "drawing": {"swing_H1": az_h1},
         "_frames": {"base": bracket, "boom": boom, "stick": stick, "bucket": bucket},
     }
+    if fixed:  # FIXED_SWING: no swing pin, no swing cylinder, no drawing
+        for key in ("l_01", "delta_L3"):
+            geometry["chain"].pop(key)
+        return geometry
+    swing = _Body(bodies["swing"], ("axis", "H1"), f"{where}.swing", angle=0.0)
+    l_0C1, az_c1 = swing.polar("C1")
+    l_0H1, az_h1 = swing.polar("H1")
+    geometry["cylinders"]["swing"] = {"l_0C1": l_0C1, "l_0H1": l_0H1, "delta_BA": az_h1 - az_c1}
+    geometry["drawing"] = {"swing_H1": az_h1}
+    return geometry
 
 
 def _paper_leaf(key: str, value: float) -> dict[str, Any]:
@@ -350,6 +371,11 @@ def pins_to_paper(raw: dict[str, Any], where: str = "pins") -> dict[str, Any]:
     cylinders = out.get("cylinders")
     if not isinstance(cylinders, dict):
         raise ParameterError("cylinders: must be a mapping (bores, rods and strokes)")
+    if "swing" in cylinders and "swing" not in geometry["cylinders"]:
+        raise ParameterError(
+            "cylinders.swing: the swing is fixed (pins has no swing body), so it has no "
+            "cylinder; leave it out, or draw the swing"
+        )
     for name, fields in geometry["cylinders"].items():
         given = cylinders.get(name)
         if not isinstance(given, dict):
@@ -359,7 +385,8 @@ def pins_to_paper(raw: dict[str, Any], where: str = "pins") -> dict[str, Any]:
                 f"cylinders.{name}.{twice[0]}: not in a pin file, whose pins give the geometry"
             )
         cylinders[name] = {**{k: _paper_leaf(k, v) for k, v in fields.items()}, **given}
-    out["drawing"] = {k: _paper_leaf(k, v) for k, v in geometry["drawing"].items()}
+    if "drawing" in geometry:
+        out["drawing"] = {k: _paper_leaf(k, v) for k, v in geometry["drawing"].items()}
     links = out.get("links")
     if isinstance(links, dict):
         for link in _LINK_BODY:
@@ -377,17 +404,11 @@ def paper_points(
     chain: dict[str, float], cylinders: dict[str, dict[str, float]], drawing: dict[str, float]
 ) -> dict[str, dict[str, np.ndarray]]:
     """Every body's points (m) in its paper frame, from the paper's values in SI (rad, m)."""
-    sw, bm, st, bk = (cylinders[n] for n in ("swing", "boom", "stick", "bucket"))
+    bm, st, bk = (cylinders[n] for n in ("boom", "stick", "bucket"))
     foot = chain["l_01"] * _dir(chain["delta_L3"])
-    az_h1 = drawing["swing_H1"]
     stick_pin, bucket_pin = np.array([chain["l_12"], 0.0]), np.array([chain["l_23"], 0.0])
     b1 = bucket_pin + bk["l_3B1"] * _dir(math.pi - bk["delta_C1"])
-    return {
-        "swing": {
-            "axis": np.zeros(2),
-            "C1": sw["l_0C1"] * _dir(az_h1 - sw["delta_BA"]),
-            "H1": sw["l_0H1"] * _dir(az_h1),
-        },
+    points = {
         "bracket": {
             "swing_pin": np.zeros(2),
             "boom_pin": foot,
@@ -414,6 +435,16 @@ def paper_points(
         "link_B1H4": {"B1": np.zeros(2), "H4": np.array([bk["l_B1H4"], 0.0])},
         "link_B2H4": {"B2": np.zeros(2), "H4": np.array([bk["l_B2H4"], 0.0])},
     }
+    if "swing" not in cylinders:  # FIXED_SWING: no swing, no swing pin
+        del points["bracket"]["swing_pin"]
+        return points
+    sw, az_h1 = cylinders["swing"], drawing["swing_H1"]
+    swing = {
+        "axis": np.zeros(2),
+        "C1": sw["l_0C1"] * _dir(az_h1 - sw["delta_BA"]),
+        "H1": sw["l_0H1"] * _dir(az_h1),
+    }
+    return {"swing": swing, **points}
 
 
 def paper_to_pins(

@@ -186,6 +186,8 @@ def _cylinder_solids(
     colours = force_colours(op.force) if colours is None else colours
     n, solids = len(op.t), []
     for k, name in enumerate(CYLINDERS):
+        if f"C{k + 1}" not in pins:
+            continue  # a fixed swing has no cylinder
         cap, rod_end = pins[f"C{k + 1}"], pins[f"H{k + 1}"]
         lengths = op.length[:, k]
         part = min(lengths.min(), 0.55 * lengths.max())  # barrel = rod: overlap at full stroke
