@@ -33,6 +33,26 @@ def test_every_shipped_machine_loads_in_each_of_its_forms_as_the_same_machine(ma
 
 
 @pytest.mark.parametrize("machine", MACHINES, ids=lambda m: m.name)
+@pytest.mark.parametrize("unit", ["mm", "m"])
+def test_every_shipped_machine_converts_both_ways_to_itself(machine, unit, tmp_path, capsys):
+    first = load_parameters(machine.path)
+    paper, pins = tmp_path / "paper.yaml", tmp_path / "pins.yaml"
+    for source, form, target in ((machine.path, "paper", paper), (paper, "pins", pins)):
+        argv = ["convert", str(source), "--to", form, "--unit", unit, "--output", str(target)]
+        assert main([*argv, "--quiet"]) == 0
+    for other in (load_parameters(paper), load_parameters(pins)):
+        for key, value in first.chain.items():
+            assert other.chain[key] == pytest.approx(value, abs=1e-12), key
+        for name, cylinder in first.cylinders.items():
+            assert other.cylinders[name] == pytest.approx(cylinder, abs=1e-12), name
+        assert other.limits == first.limits and other.kinds == first.kinds
+        assert other.planar_links == first.planar_links and other.ground == first.ground
+        for name, link in first.links.items():
+            assert other.links[name].com == pytest.approx(link.com, abs=1e-12), name
+            assert other.links[name].inertia == pytest.approx(link.inertia, abs=1e-12), name
+
+
+@pytest.mark.parametrize("machine", MACHINES, ids=lambda m: m.name)
 def test_every_shipped_machine_draws(machine, tmp_path, capsys):
     out = tmp_path / "side.svg"
     assert main(["draw", "--machine", machine.name, "--output", str(out), "--quiet"]) == 0
@@ -53,7 +73,8 @@ def test_a_machine_by_name_is_its_file(capsys):
     ("argv", "message"),
     [
         (["forces", "--machine", "papr"], "unknown machine 'papr'; did you mean paper?"),
-        (["forces", "--machine", "exact"], "unknown machine 'exact' (excavator machines"),
+        (["forces", "--machine", "exakt"], "unknown machine 'exakt'; did you mean exact?"),
+        (["forces", "--machine", "ecr25"], "unknown machine 'ecr25' (excavator machines"),
         (
             ["forces", "--machine", "paper", "--params", "x.yaml"],
             "argument --params: not allowed with argument --machine",

@@ -17,7 +17,7 @@ from excavator.budget import require
 from excavator.frozen import Frozen
 from excavator.hydraulics.cylinders import cylinder_lengths
 from excavator.hydraulics.forces import relief_force_limits
-from excavator.machine.parameters import JOINT_NAMES, Parameters
+from excavator.machine.parameters import JOINT_NAMES, Parameters, require_hydraulic
 
 __all__ = ["TEAROUT_BUCKET_ANGLE", "DiggingForces", "digging_forces"]
 
@@ -79,6 +79,7 @@ def digging_forces(params: Parameters, samples: int = 181) -> DiggingForces:
     """Bucket breakout over the bucket's range and arm tear-out over the stick's, at relief.
 
     ``samples`` angles per curve, checked against the memory budget first."""
+    require_hydraulic(params, "digging forces at relief (ISO 6015)")
     require(samples * BYTES_PER_SAMPLE, f"digging-force curves of {samples} angles")
     _, at_relief = relief_force_limits(params)
     l23, l34 = params.chain["l_23"], params.chain["l_34"]

@@ -28,6 +28,7 @@ from excavator.hydraulics.forces import relief_force_limits
 from excavator.kinematics.inverse import inverse_pose
 from excavator.kinematics.path import BUCKET_PITCH
 from excavator.kinematics.rates import point3_jacobian
+from excavator.machine.parameters import require_hydraulic
 
 __all__ = [
     "CHART_HEIGHTS",
@@ -97,6 +98,7 @@ def hydraulic_capacity(arm: ExcavatorModel, q: np.ndarray) -> tuple[np.ndarray, 
     -p A_ann <= F <= p A_cap for both cylinders.
     """
     params = arm.params
+    require_hydraulic(params, "a lift chart's hydraulic capacity")
     held, dl_dq = static_forces(arm, q)
     per_kg = params.gravity * point3_jacobian(params, q)[:, 1, :] / dl_dq[:, :3]
     pull, push = relief_force_limits(params)

@@ -34,10 +34,11 @@ def _mjcf_arguments(parser: argparse.ArgumentParser) -> None:
 
 def mjcf(args: argparse.Namespace, outputs: Outputs) -> Failures:
     from excavator.io.mjcf import mjcf_text
-    from excavator.machine.parameters import require_spatial
+    from excavator.machine.parameters import require_spatial, require_swing
 
     model = machine_model(args)
     require_spatial(model.params, "MuJoCo's model")
+    require_swing(model.params, "MuJoCo's model (a tendon per cylinder)")
     if args.linkage_masses and model.params.linkage_masses is None:
         raise ExcavatorError(
             f"--linkage-masses: {model.params.path.name} has no linkage_masses section (the "

@@ -141,9 +141,7 @@ def coriolis_matrix(model: ExcavatorModel, q: np.ndarray, qd: np.ndarray) -> np.
     )
 
 
-def held_swing(
-    model: ExcavatorModel, q: np.ndarray, qd: np.ndarray, tau: np.ndarray
-) -> np.ndarray:
+def held_swing(model: ExcavatorModel, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
     """Joint accelerations (rad/s^2) with the swing held still: the boom, stick and bucket
     rows of M(q) qdd + h(q, qd) = tau solved (CRBA and Pinocchio's nonlinear effects), the
     swing's acceleration 0 and its torque the joint's reaction. Of one state (4,) or a batch

@@ -115,12 +115,13 @@ def pose_lengths(params: Parameters, pose: Pose) -> tuple[np.ndarray, np.ndarray
 def check_geometry(params: Parameters, samples: int = 2001) -> None:
     """Raise ParameterError unless every cylinder can act over its joint's whole range.
 
-    Over the joint limits, the six-bar must close (eq. 28) and no cylinder may pass a dead
-    centre (dl/dq must keep one sign, away from zero).
+    Over the joint limits, the six-bar must close (eq. 28), no cylinder may pass a dead
+    centre (dl/dq must keep one sign, away from zero), and each stroke must meet the lengths
+    its pins reach.
     """
     s = np.linspace(0.0, 1.0, samples)[:, None]
     q = params.lower_limits + s * (params.upper_limits - params.lower_limits)
-    _, dl_dq, closes = _lengths(params, pose(q))
+    length, dl_dq, closes = _lengths(params, pose(q))
     where = f"{params.path}: "
     try:
         _require_assembly(closes, q)
@@ -139,3 +140,15 @@ def check_geometry(params: Parameters, samples: int = 2001) -> None:
                 f"{where}cylinders.{name}: dead centre at {name} angle "
                 f"{np.degrees(q[i, k]):.2f} deg, inside limits.{name}"
             )
+        _check_stroke(params.cylinders[name], length[:, k], f"{where}cylinders.{name}", name)
+
+
+def _check_stroke(cylinder: dict[str, float], length: np.ndarray, where: str, name: str) -> None:
+    """ParameterError unless the stroke [min_length, max_length] meets the lengths (m) that
+    the pins give over the joint's limits: else no pose within them can be reached."""
+    low, high = float(length.min()), float(length.max())
+    if cylinder["max_length"] < low or cylinder["min_length"] > high:
+        raise ParameterError(
+            f"{where}: its stroke {cylinder['min_length']:.4g}-{cylinder['max_length']:.4g} m "
+            f"is out of the pins' reach, {low:.4g}-{high:.4g} m over limits.{name}"
+        )

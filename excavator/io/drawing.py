@@ -223,7 +223,7 @@ def side_view(params: Parameters, q: np.ndarray) -> Any:
         )
         side.annotate(
             name,
-            point,
+            (float(point[0]), float(point[1])),
             xytext=(5, 5),
             textcoords="offset points",
             fontsize=9 if joint else 8,
@@ -269,8 +269,12 @@ def _ground(ax: Any, points: dict[str, np.ndarray], ground: float) -> None:
     height = points["1"][1] + ground
     ax.plot([xs.min() - 0.3, xs.max() + 0.3], [height, height], color="#7a5230", lw=2)
     ax.annotate(
-        f"ground, {-ground:.3f} m below point 1", (xs.min() - 0.3, height), xytext=(0, -12),
-        textcoords="offset points", fontsize=8, color="#7a5230",
+        f"ground, {-ground:.3f} m below point 1",
+        (xs.min() - 0.3, height),
+        xytext=(0, -12),
+        textcoords="offset points",
+        fontsize=8,
+        color="#7a5230",
     )
 
 

@@ -38,6 +38,7 @@ __all__ = [
     "inertia_tensor",
     "load_parameters",
     "require_bucket",
+    "require_hydraulic",
     "require_spatial",
     "require_swing",
     "urdf_dir",
@@ -565,7 +566,7 @@ def _schema(raw: dict[str, Any], kinds: dict[str, str]) -> dict[str, Any]:
 
 
 _MASSLESS = Link(0.0, 0.0, 0.0, 1, np.zeros((3, 3)))
-_FIXED_SOURCE = {
+_FIXED_SOURCE: dict[str, dict[str, Any]] = {
     "chain": {"l_01": 0.0, "delta_L3": 0.0},
     "limits": {"swing": [0.0, 0.0]},
     "links": {"base": {"mass": 0.0, "com_distance": 0.0, "com_angle": 0.0, "com_side": 1}},
@@ -591,6 +592,22 @@ def _fix_swing(values: dict[str, Any], source: dict[str, Any]) -> None:
             source[section] = {key: value, **source[section]}
 
 
+def require_hydraulic(params: Parameters, what: str) -> None:
+    """One line where ``what`` needs hydraulic cylinders and a relief pressure, and the
+    file has no circuit section or an actuator of another kind (ACTUATOR_KINDS)."""
+    other = [n for n in params.cylinders if params.actuator_kind(n) != "hydraulic"]
+    if other:
+        raise ParameterError(
+            f"{params.path.name}: {what} needs hydraulic cylinders (bore, rod and relief), and "
+            f"cylinders.{other[0]} is a {params.actuator_kind(other[0])} actuator"
+        )
+    if params.circuit is None:
+        raise ParameterError(
+            f"{params.path.name}: {what} needs the relief pressure, and the file has no "
+            "circuit section (relief_pressure, toggle_threshold)"
+        )
+
+
 def require_swing(params: Parameters, what: str) -> None:
     """One line where ``what`` needs the swing cylinder of a machine whose swing is fixed
     (FIXED_SWING)."""
@@ -612,7 +629,9 @@ def _build(path: Path, raw: dict[str, Any]) -> Parameters:
     if "swing" not in values["cylinders"]:
         _fix_swing(values, source)
     links = {
-        name: _link(values["links"][name], f"links.{name}") if name in values["links"] else _MASSLESS
+        name: _link(values["links"][name], f"links.{name}")
+        if name in values["links"]
+        else _MASSLESS
         for name in LINK_NAMES
     }
     for name, cylinder in values["cylinders"].items():
