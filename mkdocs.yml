@@ -8,6 +8,7 @@ nav:
   - Tutorials:
       - Quick start: guide/quickstart.md
       - Your own machine: guide/own-machine.md
+      - Two machines side by side: guide/two-machines.md
       - Your logs: guide/identification.md
   - How-to guides:
       - Your own trajectory: guide/own-trajectory.md

@@ -17,7 +17,7 @@ RAW = yaml.safe_load(excavator.default_parameter_file().read_text(encoding="utf-
 
 def test_on_the_papers_machine_it_is_eq_33(params):
     move = fitted_move(params)
-    assert move == {"centre": [2.0, 0.76], "amplitude": 0.40}  # eq. 33, m
+    assert move == {"centre": [2.0, 0.76], "amplitude": 0.40, "side": False}  # eq. 33, m
 
 
 def _tight(tmp_path, stick):
