@@ -403,10 +403,11 @@ def _steps(dt: float, duration: float) -> float:
 def _simulate_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--actuation",
-        choices=("force", "hydraulic"),
+        choices=("force", "hydraulic", "electric"),
         default="force",
         help="force: ideal cylinder forces; hydraulic: valves, pump and oil from the parameter "
-        "file's hydraulics section (needs the [engine] extra) (default: force)",
+        "file's hydraulics section (needs the [engine] extra); electric: motors turning "
+        "screws, from its electric section (default: force)",
     )
     options.hydraulic(parser)
     options.stance(parser)
@@ -489,17 +490,24 @@ def simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
     steps = round(args.duration / args.dt)
     if steps < 1:
         raise ExcavatorError(f"--dt {args.dt:g} s is longer than --duration {args.duration:g} s")
+    if args.actuation != "force" and args.batch is not None:
+        raise ExcavatorError("--batch needs --actuation force")
     if args.actuation == "hydraulic":
-        if args.batch is not None:
-            raise ExcavatorError("--batch needs --actuation force")
         return _simulate_hydraulic(args, outputs)
+    if args.actuation == "electric":
+        from excavator.cli.electric import electric_simulate
+
+        for option, given in (("--spool", args.spool), ("--html", args.html)):
+            if given is not None:
+                raise ExcavatorError(f"{option} needs --actuation hydraulic or force")
+        return electric_simulate(args, outputs)
     for option, given in (
         ("--spool", args.spool is not None),
         ("--trajectory", args.trajectory is not None),
         ("--colour pressure", args.colour == "pressure"),
     ):
         if given:
-            raise ExcavatorError(f"{option} needs --actuation hydraulic")
+            raise ExcavatorError(f"{option} needs --actuation hydraulic or electric")
     if args.batch is not None:
         return _simulate_batch(args, outputs, steps)
     if args.html is not None:
@@ -554,6 +562,19 @@ def simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
 
 def _energy_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
+        "--actuation",
+        choices=("hydraulic", "electric"),
+        default="hydraulic",
+        help="hydraulic: the circuit's ledger, from the pump's shaft (needs the [engine] "
+        "extra); electric: from the battery (default: hydraulic)",
+    )
+    parser.add_argument(
+        "--integrator",
+        choices=("rk4", "euler"),
+        default="rk4",
+        help="electric actuation: the integrator (default: rk4)",
+    )
+    parser.add_argument(
         "--duration",
         metavar="S",
         type=options.duration,
@@ -569,6 +590,12 @@ def _energy_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def energy(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    if args.actuation == "electric":
+        from excavator.cli.electric import electric_energy
+
+        if args.spool is not None:
+            raise ExcavatorError("--spool needs --actuation hydraulic")
+        return electric_energy(args, outputs)
     from excavator.analysis.actuation import cycle_ledgers, ledger
     from excavator.hydraulics.circuit import circuit_of
     from excavator.io.reports import ledger_report

@@ -141,18 +141,21 @@ def coriolis_matrix(model: ExcavatorModel, q: np.ndarray, qd: np.ndarray) -> np.
     )
 
 
+def bias_torques(model: ExcavatorModel, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+    """h(q, qd) = C(q, qd) qd + g(q) (N m), (4,), of one state: Pinocchio's nonlinear
+    effects, the torques of a motion at zero acceleration."""
+    return pin.nonLinearEffects(model.model, model.data, q, qd)
+
+
 def held_swing(model: ExcavatorModel, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
     """Joint accelerations (rad/s^2) with the swing held still: the boom, stick and bucket
-    rows of M(q) qdd + h(q, qd) = tau solved (CRBA and Pinocchio's nonlinear effects), the
-    swing's acceleration 0 and its torque the joint's reaction. Of one state (4,) or a batch
-    (N, 4), a sample at a time."""
+    rows of M(q) qdd + h(q, qd) = tau solved, the swing's acceleration 0 and its torque the
+    joint's reaction. Of one state (4,) or a batch (N, 4), a sample at a time."""
     qs, qds, taus = _batch(q), _batch(qd), _batch(tau)
     out = np.zeros_like(qs)
-    for i in range(len(qs)):
-        mass = pin.crba(model.model, model.data, qs[i])  # upper triangle
-        bias = pin.nonLinearEffects(model.model, model.data, qs[i], qds[i])
-        upper = np.triu(mass[1:, 1:])
-        out[i, 1:] = np.linalg.solve(upper + np.triu(upper, 1).T, taus[i, 1:] - bias[1:])
+    for i, mass in enumerate(mass_matrix(model, qs)):
+        bias = bias_torques(model, qs[i], qds[i])
+        out[i, 1:] = np.linalg.solve(mass[1:, 1:], taus[i, 1:] - bias[1:])
     return out[0] if np.ndim(q) == 1 else out
 
 

@@ -47,6 +47,7 @@ __all__ = [
     "Totals",
     "energies",
     "table_text",
+    "write_electric",
     "write_hydraulic",
     "write_report",
     "write_simulation",
@@ -800,3 +801,86 @@ def write_hydraulic(
         writer.add(piece, partial(_hydraulic_rows, piece, columns, every))
     width = writer.width
     writer.close(lambda: f"\n{fitted(summary, width) if width else summary}\n")
+
+
+_ELECTRIC_HEADER = [
+    "t [s]",
+    *(f"{c} θ [deg]" for c in CYLINDERS),
+    *(f"{c} T [N m]" for c in CYLINDERS),
+    *(f"{c} ω [rad/s]" for c in CYLINDERS),
+    *(f"{c} F [kN]" for c in CYLINDERS),
+    "battery [kW]",
+    "SOC [%]",
+    "error [mm]",
+    "flags",
+]
+_ELECTRIC_COLUMNS = [
+    _T,
+    *_group("q", "joint angle [deg]"),
+    *_group("torque", "motor torque [N m]"),
+    *_group("speed", "motor speed [rad/s]"),
+    *_group("force", "rod force [kN]"),
+    Column("battery", "battery", "[kW]"),
+    Column("battery", "battery", "SOC [%]"),
+    Column("error", "", "error [mm]"),
+    _FLAGS_COLUMN,
+]
+ELECTRIC_DEFAULTS = {
+    100: ("torque", "speed", "battery", "error", "flags"),
+    0: ("torque", "battery", "error", "flags"),
+}
+"""The groups ``simulate --actuation electric`` shows by default."""
+
+
+def _electric_rows(table: np.ndarray, columns: tuple[str, ...], every: int) -> list[list[str]]:
+    index = {name: i for i, name in enumerate(columns)}
+
+    def row(r: np.ndarray) -> list[str]:
+        def get(name: str) -> float:
+            return float(r[index[name]])
+
+        flags = [
+            f"{c}:{flag}"
+            for flag in ("limit", "overspeed")
+            for k, c in enumerate(CYLINDERS, start=1)
+            if get(f"motor_{flag}{k}") > 0
+        ]
+        return [
+            f"{get('t'):.3f}",
+            *(f"{math.degrees(get(f'q{k}')):.2f}" for k in range(1, 5)),
+            *(_fmt(get(f"motor_torque{k}"), 2) for k in range(1, 5)),
+            *(_fmt(get(f"motor_speed{k}"), 1) for k in range(1, 5)),
+            *(_fmt(get(f"force{k}"), 2, 1e-3) for k in range(1, 5)),
+            f"{get('battery_power') / 1e3:.3f}",
+            f"{100 * get('battery_soc'):.4f}",
+            f"{1e3 * get('error'):.2f}",
+            " ".join(flags) or "-",
+        ]
+
+    return [row(table[i]) for i in range(0, len(table), every)]
+
+
+def write_electric(
+    stream: TextIO,
+    pieces: Iterable[np.ndarray],
+    columns: tuple[str, ...],
+    absent: frozenset[str],
+    fmt: str,
+    dt: float,
+    title: str,
+    summary: Callable[[], str],
+    layout: Layout | None = None,
+) -> None:
+    """Write an electric simulation given as ``pieces`` (rows of ``columns``, SI, in time
+    order): CSV or JSON with every column, the ``absent`` ones empty, or a table of every
+    50 ms (degrees, N m, rad/s, kN, kW, %, mm) then ``summary()``, fitted to ``layout``."""
+    fit = None if layout is None else _Fit(_ELECTRIC_COLUMNS, ELECTRIC_DEFAULTS, layout)
+    writer = _Writer(stream, fmt, columns, _ELECTRIC_HEADER, title, fit)
+    every, seen = max(1, round(0.05 / dt)), 0
+    for piece in pieces:
+        piece = _finite(piece, columns, absent)
+        first = (-seen) % every
+        writer.add(piece, partial(_electric_rows, piece[first:], columns, every))
+        seen += len(piece)
+    width = writer.width
+    writer.close(lambda: f"\n{fitted(summary(), width) if width else summary()}\n")

@@ -65,6 +65,8 @@ JOINT_NAMES = ("swing", "boom", "stick", "bucket")
     _BOX,
     _NONNEGATIVE,
     _HEIGHT,
+    _POLYNOMIAL,
+    _TEMPERATURE,
 ) = (
     "length",
     "angle",
@@ -79,8 +81,12 @@ JOINT_NAMES = ("swing", "boom", "stick", "bucket")
     "box",
     "non-negative",
     "height",
+    "polynomial",
+    "temperature",
 )
 _UNITS = {
+    _POLYNOMIAL: "N m",
+    _TEMPERATURE: "degC",
     _HEIGHT: "m",
     _LENGTH: "m",
     _ANGLE: "deg",
@@ -104,6 +110,8 @@ _UNIT_SCALE = {
     "(L/min)/MPa": 1 / 60_000 / 1e6,
     "kN/m^3": 1e3,
     "kPa": 1e3,
+    "mm/rev": 1e-3,
+    "kWh": 3.6e6,
 }
 """To SI, for the other positive quantities: m^3, m^2, m^3/rev, rev/s, N/Pa, m^3/(s Pa)."""
 RANGES = {
@@ -120,6 +128,8 @@ RANGES = {
     _BOX: 100.0,
     _NONNEGATIVE: 1e6,
     _HEIGHT: 100.0,
+    _POLYNOMIAL: 1e6,
+    _TEMPERATURE: 500.0,
 }
 """Largest magnitude of a value of each kind, in the file's units: lengths 100 m, angles
 360 deg, masses 10^6 kg, diameters 10^5 mm (100 m), pressures 10^4 MPa, inertia entries
@@ -154,11 +164,17 @@ _LINK = {
 }
 _STROKE = _fields(_LENGTH, "min_length", "max_length")
 _CYLINDER = {**_fields(_DIAMETER, "bore", "rod"), **_STROKE}
-ACTUATOR_KINDS = {"hydraulic": _CYLINDER, "linear": _STROKE}
+ACTUATOR_KINDS = {
+    "hydraulic": _CYLINDER,
+    "linear": _STROKE,
+    "electric": {**_STROKE, "lead": (_POSITIVE, "mm/rev")},
+}
 """What each kind of actuator (``cylinders.NAME.kind``, default ``hydraulic``) gives beside its
 pins: a hydraulic cylinder its bore and rod (m) and its stroke as its shortest and longest
-pin-to-pin lengths (m); a linear actuator of no stated kind (an electric one, say) its stroke
-alone, so that nothing about pressures is asked of it."""
+pin-to-pin lengths (m); a linear actuator of no stated kind its stroke alone, so that nothing
+about pressures is asked of it; an electric one (a motor turning a screw) its stroke and its
+screw's lead (m of rod travel per motor revolution), its motor, screw efficiencies, inverter
+and battery in the file's ``electric`` section."""
 _SCHEMA: dict[str, Any] = {
     "gravity": (_POSITIVE, "m/s^2"),
     "chain": {**_fields(_LENGTH, "l_01", "l_12", "l_23", "l_34"), "delta_L3": _ANGLE},
@@ -254,6 +270,28 @@ _LINKAGE_CYLINDER = {
     **{f"{part}_com": _LENGTH for part in ("barrel", "rod")},
     **{f"{part}_inertia": (_POSITIVE, "kg m^2") for part in ("barrel", "rod")},
 }
+_SCHEMA["electric"] = {
+    "screw": {"efficiency": (_POSITIVE, "1"), "back_efficiency": (_POSITIVE, "1")},
+    "motor": {
+        "efficiency": (_POSITIVE, "1"),
+        "rotor_inertia": (_NONNEGATIVE, "kg m^2"),
+        "max_speed": (_POSITIVE, "rad/s"),
+        **dict.fromkeys(("S1", "S2_60", "S2_30", "peak"), _POLYNOMIAL),
+    },
+    "inverter": {"efficiency": (_POSITIVE, "1")},
+    "battery": {
+        "voltage": (_POSITIVE, "V"),
+        "capacity": (_POSITIVE, "kWh"),
+        "resistance": (_POSITIVE, "ohm"),
+    },
+    "thermal": dict.fromkeys(("ambient", "start", "limit"), _TEMPERATURE),
+}
+BRAKING = ("regenerative", "resistor")
+"""What an electric machine's braking does with the energy the load returns
+(``electric.braking``): back to the battery, or burnt in a resistor."""
+DUTIES = ("S1", "S2_60", "S2_30", "peak")
+"""The motor's rated duties (IEC 60034-1): continuous, 60 and 30 minutes from cold, and its
+peak; each a torque limit (N m) polynomial in the motor's speed (rad/s), ascending powers."""
 _SCHEMA["linkage_masses"] = {
     "link_B1H4": _LINKAGE_LINK,
     "link_B2H4": _LINKAGE_LINK,
@@ -268,6 +306,7 @@ OPTIONAL_SECTIONS = (
     "soil",
     "move",
     "circuit",
+    "electric",
 )
 """Sections a parameter file may leave out: ``circuit``, the relief pressure and the toggle
 threshold of hydraulic cylinders; ``hydraulics``, the circuit that only
@@ -347,6 +386,7 @@ class Parameters:
     planar_links: tuple[str, ...] = ()
     move: dict[str, Any] | None = None
     kinds: dict[str, str] | None = None
+    electric: dict[str, Any] | None = None
 
     def __repr__(self) -> str:
         optional = [s for s in OPTIONAL_SECTIONS[:4] if getattr(self, s) is not None]
@@ -623,6 +663,7 @@ def _build(path: Path, raw: dict[str, Any]) -> Parameters:
         raise ParameterError(f"schema: must be {SCHEMA_VERSION!r}, got {short(raw.get('schema'))}")
     raw, planar = _planar(raw)
     raw, kinds = _kinds(raw)
+    raw, braking = _braking(raw)
     schema = _schema(raw, kinds)
     values = _section(schema, {k: v for k, v in raw.items() if k != "schema"}, "")
     source = _source(schema, raw)
@@ -642,6 +683,15 @@ def _build(path: Path, raw: dict[str, Any]) -> Parameters:
         _check_hydraulics(values["hydraulics"], values["circuit"]["relief_pressure"])
     if "whole_machine" in values:
         _check_whole_machine(values["whole_machine"])
+    electric = [name for name, kind in kinds.items() if kind == "electric"]
+    if electric and "electric" not in values:
+        raise ParameterError(
+            f"cylinders.{electric[0]}: an electric actuator needs the electric section (its "
+            "motor, screw, inverter and battery)"
+        )
+    if "electric" in values:
+        values["electric"]["braking"] = braking
+        _check_electric(values["electric"])
     return Parameters(
         path=path,
         source=source,
@@ -663,6 +713,7 @@ def _build(path: Path, raw: dict[str, Any]) -> Parameters:
         if "move" in values
         else None,
         kinds=kinds,
+        electric=values.get("electric"),
     )
 
 
@@ -742,6 +793,14 @@ def _vector(raw: Any, size: int, where: str, kind: str) -> list[float]:
 def _convert(kind: str, raw: Any, where: str, unit: str = "") -> Any:
     if kind == _INERTIA:
         return _vector(raw, 6, where, kind)
+    if kind == _POLYNOMIAL:
+        if not isinstance(raw, list) or not 1 <= len(raw) <= 8:
+            raise ParameterError(
+                f"{where}: must be a list of 1 to 8 coefficients, ascending powers of the speed"
+            )
+        return _vector(raw, len(raw), where, kind)
+    if kind == _TEMPERATURE:
+        return _number(raw, where, kind)
     if kind == _POINT:
         return _vector(raw, 2, where, kind)
     if kind == _BOX:
@@ -804,6 +863,57 @@ def _check_hydraulics(h: dict[str, Any], relief: float) -> None:
     ):
         if not ok:
             raise ParameterError(f"hydraulics.{where}: must be {need}")
+
+
+def _braking(raw: dict[str, Any]) -> tuple[dict[str, Any], str]:
+    """``raw`` with ``electric.braking`` taken out (a plain string of BRAKING), and it."""
+    electric = raw.get("electric")
+    if not isinstance(electric, dict):
+        return raw, ""
+    braking = electric.get("braking")
+    if braking not in BRAKING:
+        raise ParameterError(
+            f"electric.braking: must be one of {', '.join(BRAKING)} (what braking does with "
+            f"the energy), got {short(braking)}"
+        )
+    rest = {k: v for k, v in electric.items() if k != "braking"}
+    return {**raw, "electric": rest}, str(braking)
+
+
+def _check_electric(e: dict[str, Any]) -> None:
+    """What the motors' and the battery's equations need of their numbers beyond their
+    ranges: efficiencies in (0, 1], each duty's torque positive at standstill and the duties
+    in order there, the peak curve positive up to the maximum speed, temperatures in order."""
+    for where, value in (
+        ("screw.efficiency", e["screw"]["efficiency"]),
+        ("screw.back_efficiency", e["screw"]["back_efficiency"]),
+        ("motor.efficiency", e["motor"]["efficiency"]),
+        ("inverter.efficiency", e["inverter"]["efficiency"]),
+    ):
+        if value > 1:
+            raise ParameterError(f"electric.{where}: must be in (0, 1], got {value:g}")
+    motor = e["motor"]
+    standstill = [motor[duty][0] for duty in DUTIES]
+    if min(standstill) <= 0 or standstill != sorted(standstill):
+        raise ParameterError(
+            "electric.motor: the duties' torques at standstill (their first coefficients, "
+            f"{', '.join(f'{x:g}' for x in standstill)} N m) must be positive and rise from "
+            "S1 through S2_60 and S2_30 to peak"
+        )
+    speeds = np.linspace(0.0, motor["max_speed"], 201)
+    peak = np.polynomial.polynomial.polyval(speeds, motor["peak"])
+    if peak.min() <= 0:
+        low = float(speeds[int(np.argmax(peak <= 0))])
+        raise ParameterError(
+            f"electric.motor.peak: reaches zero at {low:.4g} rad/s, below max_speed "
+            f"({motor['max_speed']:g} rad/s)"
+        )
+    thermal = e["thermal"]
+    if not thermal["ambient"] <= thermal["start"] < thermal["limit"]:
+        raise ParameterError(
+            "electric.thermal: must have ambient <= start < limit, got "
+            f"{thermal['ambient']:g}, {thermal['start']:g}, {thermal['limit']:g} degC"
+        )
 
 
 def _check_whole_machine(w: dict[str, Any]) -> None:

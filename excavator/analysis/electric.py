@@ -1,0 +1,196 @@
+"""The arm on electric actuators: each motor's torque, limited by its peak curve at its speed,
+turns its screw; the rotors' inertia is in the dynamics. A computed-torque controller (the
+force-driven simulation's) asks for rod forces and the motor torques that give them; the
+plant holds the torques over each step of dt (``excavator.analysis.simulation``).
+
+With torques T held, rod k's force is F_k = c_k ((2 pi / lead_k) T_k - m_k xdd_k), where
+c_k is the screw's efficiency (driving) or one over its back efficiency (driven), m_k the
+rotor's inertia at the rod, J (2 pi / lead)^2, and xdd_k = J_k qdd_k + J'_k qd_k^2 the rod's
+acceleration (J_k = dl_k/dq_k, eqs. 20-29; J'_k its derivative, by central differences).
+With tau = F J (eq. 19), the arm's M qdd + h = tau becomes
+
+    (M + diag(c m J^2)) qdd = c (2 pi / lead) T J - c m J J' qd^2 - h,
+
+solved on the joints that move (a fixed swing's is held).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+
+import numpy as np
+
+from excavator.analysis.simulation import INTEGRATORS, Reference
+from excavator.dynamics.algorithms import bias_torques, inverse_dynamics, mass_matrix
+from excavator.dynamics.model import ExcavatorModel
+from excavator.electric.drive import Drive
+from excavator.electric.power import Battery, Flows, flows
+from excavator.frozen import Frozen
+from excavator.hydraulics.cylinders import cylinder_lengths
+from excavator.kinematics.frames import link_poses
+
+__all__ = ["ELECTRIC_COLUMNS", "ElectricPiece", "electric_pieces", "rod_state"]
+
+_STEP = 1e-6
+"""rad: the central difference of dl/dq (its error about 1e-12 of J')."""
+
+
+def rod_state(model: ExcavatorModel, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """dl/dq (m/rad) and its derivative in q (m/rad^2) at poses q (N, 4): each cylinder's
+    length depends on its own joint alone, so one shift of every joint gives them all."""
+    _, jacobian = cylinder_lengths(model.params, np.concatenate([q, q + _STEP, q - _STEP]))
+    n = len(q)
+    return jacobian[:n], (jacobian[n : 2 * n] - jacobian[2 * n :]) / (2 * _STEP)
+
+
+@dataclass
+class ElectricController:
+    """Computed torque on ``model``: the rod forces F = tau / (dl/dq) of
+    tau = ID(q, qd, qdd_ref + kd (qd_ref - qd) + kp (q_ref - q)), and the motor torques
+    T = F lead / (2 pi c) + J (2 pi / lead) xdd that give them, clipped to what the motors
+    can do at their speed (``Drive.torque_bounds``); ``limited`` says where."""
+
+    model: ExcavatorModel
+    drive: Drive
+    kp: float = 400.0
+    kd: float = 40.0
+
+    def torques(
+        self, q: np.ndarray, qd: np.ndarray, reference: tuple[np.ndarray, ...]
+    ) -> tuple[np.ndarray, np.ndarray]:
+        q_ref, qd_ref, qdd_ref = reference
+        command = qdd_ref + self.kd * (qd_ref - qd) + self.kp * (q_ref - q)
+        tau = inverse_dynamics(self.model, q, qd, command)[0]
+        jacobian, curvature = (x[0] for x in rod_state(self.model, q[None]))
+        rate, d = jacobian * qd, self.drive
+        force = tau / jacobian
+        wanted = d.shaft_torque(force, rate) + d.rotor_inertia * d.ratio * (
+            jacobian * command + curvature * qd**2
+        )
+        low, high = d.torque_bounds(d.speed(rate))
+        torque = np.clip(wanted, low, high)
+        return torque, np.abs(torque - wanted) > 1e-9 * (1 + np.abs(wanted))
+
+
+def accelerations(
+    model: ExcavatorModel, drive: Drive, q: np.ndarray, qd: np.ndarray, torque: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Joint accelerations (rad/s^2), rod forces (N) and rod accelerations (m/s^2), each
+    (4,), of motor torques ``torque`` (N m) held at state (q, qd): the module docstring's
+    equation."""
+    (jacobian,), (curvature,) = rod_state(model, q[None])
+    speed = drive.speed(jacobian * qd)
+    c, m = drive.factor(drive.driving(torque, speed)), drive.reflected_mass
+    bias = bias_torques(model, q, qd)
+    lhs = mass_matrix(model, q)[0] + np.diag(c * m * jacobian**2)
+    rhs = c * drive.ratio * torque * jacobian - c * m * jacobian * curvature * qd**2 - bias
+    moving = slice(1, 4) if model.params.swing_fixed else slice(0, 4)
+    qdd = np.zeros(4)
+    qdd[moving] = np.linalg.solve(lhs[moving, moving], rhs[moving])
+    rod = jacobian * qdd + curvature * qd**2
+    return qdd, c * (drive.ratio * torque - m * rod), rod
+
+
+ELECTRIC_COLUMNS = (
+    "t",
+    *(f"{name}{k}" for name in ("q", "qd", "force") for k in range(1, 5)),
+    *(f"motor_{name}{k}" for name in ("speed", "torque", "power") for k in range(1, 5)),
+    "battery_power",
+    "battery_soc",
+    *(f"motor_{name}{k}" for name in ("limit", "overspeed") for k in range(1, 5)),
+    "error",
+)
+"""The columns of ``simulate --actuation electric`` (s, rad, rad/s, N, rad/s, N m, W, W, 1,
+flags 0 or 1, m)."""
+
+
+@dataclass(frozen=True, repr=False)
+class ElectricPiece(Frozen):
+    """A piece of an electric simulation at ``t`` (N,): ``q``, ``qd``, rod ``force``, motor
+    ``speed`` and ``torque`` (held), each (N, 4); ``acceleration`` qdd (N, 4); the power
+    ``flows``; ``rod`` the rods' accelerations (m/s^2, (N, 4)); ``soc`` the battery's state of charge after each sample (N,); ``limited`` and
+    ``overspeed`` flags (N, 4); ``error`` point 3's distance from its reference (m)."""
+
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    acceleration: np.ndarray
+    rod: np.ndarray
+    force: np.ndarray
+    speed: np.ndarray
+    torque: np.ndarray
+    flows: Flows
+    soc: np.ndarray
+    limited: np.ndarray
+    overspeed: np.ndarray
+    error: np.ndarray
+
+    def matrix(self) -> np.ndarray:
+        """The piece as rows of ELECTRIC_COLUMNS."""
+        return np.column_stack(
+            [
+                self.t,
+                self.q,
+                self.qd,
+                self.force,
+                self.speed,
+                self.torque,
+                self.torque * self.speed,
+                self.flows.chemical,
+                self.soc,
+                self.limited,
+                self.overspeed,
+                self.error,
+            ]
+        )
+
+
+def electric_pieces(
+    plant: ExcavatorModel,
+    controller: ElectricController,
+    battery: Battery,
+    reference: Callable[[int, int], Reference],
+    x0: np.ndarray,
+    steps: int,
+    integrator: str = "rk4",
+    chunk: int = 8192,
+) -> Iterator[ElectricPiece]:
+    """The plant tracking ``reference(start, stop)`` from state ``x0`` (q, qd) for ``steps``
+    steps, in pieces of ``chunk`` samples: memory does not grow with the steps."""
+    step, drive = INTEGRATORS[integrator], controller.drive
+    x, soc, last = np.asarray(x0, dtype=float), 1.0, None
+    for start in range(0, steps + 1, chunk):
+        piece = reference(start, min(start + chunk, steps + 1))
+        count = len(piece.q)
+        states, torques = np.empty((count, 8)), np.empty((count, 4))
+        limited = np.zeros((count, 4))
+        qdd, force, rod = np.empty((count, 4)), np.empty((count, 4)), np.empty((count, 4))
+        for j in range(count):
+            i, states[j] = start + j, x
+            torque, flag = controller.torques(x[:4], x[4:], piece.at(i * piece.dt))
+            torques[j], limited[j] = torque, flag
+            qdd[j], force[j], rod[j] = accelerations(plant, drive, x[:4], x[4:], torque)
+            if i < steps:
+
+                def f(_t: float, s: np.ndarray, torque: np.ndarray = torque) -> np.ndarray:
+                    return np.concatenate(
+                        [s[4:], accelerations(plant, drive, s[:4], s[4:], torque)[0]]
+                    )
+
+                x = step(f, i * piece.dt, x, piece.dt)
+        q, qd = states[:, :4], states[:, 4:]
+        jacobian, _ = rod_state(plant, q)
+        speed = drive.speed(jacobian * qd)
+        power = flows(drive, battery, torques, speed)
+        chemical = power.chemical if last is None else np.concatenate([[last], power.chemical])
+        used = np.cumsum((chemical[1:] + chemical[:-1]) / 2) * piece.dt
+        soc_now = soc - np.concatenate([[0.0] if last is None else [], used]) / battery.capacity
+        soc, last = float(soc_now[-1]), float(power.chemical[-1])
+        point3 = link_poses(plant.params, q)["bucket"][1]
+        error = np.linalg.norm(point3 - link_poses(plant.params, piece.q)["bucket"][1], axis=1)
+        t = (start + np.arange(count)) * piece.dt
+        overspeed = np.abs(speed) >= drive.max_speed
+        yield ElectricPiece(
+            t, q, qd, qdd, rod, force, speed, torques, power, soc_now, limited, overspeed, error
+        )

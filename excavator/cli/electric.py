@@ -1,0 +1,106 @@
+"""``simulate --actuation electric`` and ``energy --actuation electric``: the arm on its
+electric actuators (``excavator.analysis.electric``), streamed, with the ledger from the
+battery to the arm and the motors' heat."""
+
+from __future__ import annotations
+
+import argparse
+import time
+from collections.abc import Iterator
+from typing import TYPE_CHECKING, Any
+
+from excavator.cli.common import joint_reference, machine_model, table_layout, write_text
+from excavator.cli.registry import Failures
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from excavator.analysis.electric import ElectricPiece
+    from excavator.dynamics.model import ExcavatorModel
+    from excavator.io.output import Outputs
+
+__all__ = ["electric_energy", "electric_simulate"]
+
+
+def _run(args: argparse.Namespace) -> tuple[ExcavatorModel, Any, Iterator[ElectricPiece]]:
+    """The plant, its drive and the simulation's pieces, from the command's options."""
+    import numpy as np
+
+    from excavator.analysis.electric import ElectricController, electric_pieces
+    from excavator.analysis.simulation import move_reference
+    from excavator.dynamics.model import load_model
+    from excavator.electric.drive import drive_of
+    from excavator.electric.power import battery_of
+
+    plant = machine_model(args)
+    drive = drive_of(plant.params)
+    steps = round(args.duration / args.dt)
+    if args.trajectory is not None:
+        whole = joint_reference(plant, args.trajectory, args.dt)
+        steps = len(whole.q) - 1
+
+        def reference(start: int, stop: int) -> Any:
+            return whole.piece(start, stop)
+
+    else:
+
+        def reference(start: int, stop: int) -> Any:
+            return move_reference(plant.params, args.dt, stop - 1, start)
+
+    controller = ElectricController(load_model(plant.params, plant.payload_mass), drive)
+    first = reference(0, 1)
+    x0 = np.concatenate([first.q[0], first.qd[0]])
+    pieces = electric_pieces(
+        plant, controller, battery_of(plant.params), reference, x0, steps, args.integrator
+    )
+    return plant, drive, pieces
+
+
+def _what(args: argparse.Namespace, plant: ExcavatorModel) -> str:
+    loop = "the move" if args.trajectory is None else args.trajectory.name
+    return (
+        f"Electric actuation tracking {loop}: payload {plant.payload_mass:.2f} kg, dt "
+        f"{args.dt:g} s, {plant.params.path.name}"
+    )
+
+
+def electric_simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    from excavator.analysis.electric import ELECTRIC_COLUMNS
+    from excavator.io.electric import ElectricTotals, electric_summary
+    from excavator.io.tables import absent_columns, write_electric
+
+    started = time.perf_counter()
+    plant, drive, pieces = _run(args)
+    totals = ElectricTotals(plant.params, drive, args.dt)
+
+    def matrices() -> Iterator[np.ndarray]:
+        for piece in pieces:
+            totals.add(piece)
+            yield piece.matrix()
+
+    absent = absent_columns(plant.params) | {
+        f"motor_{name}1" for name in ("speed", "torque", "power") if plant.params.swing_fixed
+    }
+    write_electric(
+        outputs.open(args.output),
+        matrices(),
+        ELECTRIC_COLUMNS,
+        frozenset(absent),
+        args.format,
+        args.dt,
+        _what(args, plant),
+        lambda: electric_summary(totals, time.perf_counter() - started),
+        table_layout(args),
+    )
+    return ()
+
+
+def electric_energy(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    from excavator.io.electric import ElectricTotals, ledger_text
+
+    plant, drive, pieces = _run(args)
+    totals = ElectricTotals(plant.params, drive, args.dt)
+    for piece in pieces:
+        totals.add(piece)
+    head = f"Energy ledger, {_what(args, plant)[0].lower()}{_what(args, plant)[1:]}"
+    return write_text(outputs, args, ledger_text(totals, plant, head, args.format))
