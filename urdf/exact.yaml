@@ -83,17 +83,17 @@ links:
 cylinders:
   boom:
     kind: electric
-    lead: {value: 2.570715, unit: mm/rev, symbol: p, source: "[M] 2444.16 rad/s of motor per m/s of rod: 2 pi / 2444.16 m per revolution"}
+    lead: {value: 2.5706931245, unit: mm/rev, symbol: p, source: "[M] 2444.16 rad/s of motor per m/s of rod: 2 pi / 2444.16 m per revolution"}
     min_length: {value: 0.905, unit: m, symbol: l_2 min, source: "[S] boom 0.905 - 1.305 m"}
     max_length: {value: 1.305, unit: m, symbol: l_2 max, source: "[S] boom 0.905 - 1.305 m"}
   stick:
     kind: electric
-    lead: {value: 2.570715, unit: mm/rev, symbol: p, source: "[M] 2444.16 rad/s of motor per m/s of rod: 2 pi / 2444.16 m per revolution"}
+    lead: {value: 2.5706931245, unit: mm/rev, symbol: p, source: "[M] 2444.16 rad/s of motor per m/s of rod: 2 pi / 2444.16 m per revolution"}
     min_length: {value: 1.046, unit: m, symbol: l_3 min, source: "[S] arm 1.046 - 1.556 m"}
     max_length: {value: 1.556, unit: m, symbol: l_3 max, source: "[S] arm 1.046 - 1.556 m"}
   bucket:
     kind: electric
-    lead: {value: 2.570715, unit: mm/rev, symbol: p, source: "[M] 2444.16 rad/s of motor per m/s of rod: 2 pi / 2444.16 m per revolution"}
+    lead: {value: 2.5706931245, unit: mm/rev, symbol: p, source: "[M] 2444.16 rad/s of motor per m/s of rod: 2 pi / 2444.16 m per revolution"}
     min_length: {value: 0.84, unit: m, symbol: l_4 min, source: "[S] bucket 0.84 - 1.26 m"}
     max_length: {value: 1.26, unit: m, symbol: l_4 max, source: "[S] bucket 0.84 - 1.26 m"}
 ground: {value: -0.95737, unit: m, symbol: y_ground, source: "[C] yGround, below B"}

@@ -49,12 +49,15 @@ class ElectricController:
     """Computed torque on ``model``: the rod forces F = tau / (dl/dq) of
     tau = ID(q, qd, qdd_ref + kd (qd_ref - qd) + kp (q_ref - q)), and the motor torques
     T = F lead / (2 pi c) + J (2 pi / lead) xdd that give them, clipped to what the motors
-    can do at their speed (``Drive.torque_bounds``); ``limited`` says where."""
+    can do at their speed (``Drive.torque_bounds``); ``limited`` says where. Its gains are
+    stiffer than the force-driven loop's (400 and 40): a screw's efficiency switches where
+    its rod reverses, so the force a held torque gives jumps within a step there, and a
+    critically damped loop at 30 rad/s keeps the tooth within a millimetre through it."""
 
     model: ExcavatorModel
     drive: Drive
-    kp: float = 400.0
-    kd: float = 40.0
+    kp: float = 900.0
+    kd: float = 60.0
 
     def torques(
         self, q: np.ndarray, qd: np.ndarray, reference: tuple[np.ndarray, ...]
@@ -78,18 +81,27 @@ def accelerations(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Joint accelerations (rad/s^2), rod forces (N) and rod accelerations (m/s^2), each
     (4,), of motor torques ``torque`` (N m) held at state (q, qd): the module docstring's
-    equation."""
+    equation. Whether each screw drives or is driven back (its c) follows from the power it
+    passes, F v, which depends on the answer: the modes are guessed from T omega, then taken
+    from F v until they agree (a few passes at most)."""
     (jacobian,), (curvature,) = rod_state(model, q[None])
-    speed = drive.speed(jacobian * qd)
-    c, m = drive.factor(drive.driving(torque, speed)), drive.reflected_mass
-    bias = bias_torques(model, q, qd)
-    lhs = mass_matrix(model, q)[0] + np.diag(c * m * jacobian**2)
-    rhs = c * drive.ratio * torque * jacobian - c * m * jacobian * curvature * qd**2 - bias
+    rate = jacobian * qd
+    mass, bias = mass_matrix(model, q)[0], bias_torques(model, q, qd)
     moving = slice(1, 4) if model.params.swing_fixed else slice(0, 4)
-    qdd = np.zeros(4)
-    qdd[moving] = np.linalg.solve(lhs[moving, moving], rhs[moving])
-    rod = jacobian * qdd + curvature * qd**2
-    return qdd, c * (drive.ratio * torque - m * rod), rod
+    driving = drive.driving(torque, drive.speed(rate))
+    for _ in range(4):
+        c, m = drive.factor(driving), drive.reflected_mass
+        lhs = mass + np.diag(c * m * jacobian**2)
+        rhs = c * drive.ratio * torque * jacobian - c * m * jacobian * curvature * qd**2 - bias
+        qdd = np.zeros(4)
+        qdd[moving] = np.linalg.solve(lhs[moving, moving], rhs[moving])
+        rod = jacobian * qdd + curvature * qd**2
+        force = c * (drive.ratio * torque - m * rod)
+        agreed = np.where(np.isnan(force), driving, force * rate >= 0)
+        if np.array_equal(agreed, driving):
+            break
+        driving = agreed
+    return qdd, force, rod
 
 
 ELECTRIC_COLUMNS = (

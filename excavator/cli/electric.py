@@ -47,7 +47,8 @@ def _run(args: argparse.Namespace) -> tuple[ExcavatorModel, Any, Iterator[Electr
         def reference(start: int, stop: int) -> Any:
             return move_reference(plant.params, args.dt, stop - 1, start)
 
-    controller = ElectricController(load_model(plant.params, plant.payload_mass), drive)
+    gains = getattr(args, "gains", None) or (900.0, 60.0)
+    controller = ElectricController(load_model(plant.params, plant.payload_mass), drive, *gains)
     first = reference(0, 1)
     x0 = np.concatenate([first.q[0], first.qd[0]])
     pieces = electric_pieces(

@@ -420,9 +420,10 @@ def _simulate_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--gains",
         metavar="KP,KD",
-        default=[400.0, 40.0],
+        default=None,
         type=options.numbers(2, options.gain, "two gains KP,KD"),
-        help="PD gains on every joint, 1/s^2 and 1/s (default: 400,40)",
+        help="PD gains on every joint, 1/s^2 and 1/s (default: 400,40; 900,60 with "
+        "--actuation electric)",
     )
     parser.add_argument(
         "--perturb",
@@ -490,6 +491,8 @@ def simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
     steps = round(args.duration / args.dt)
     if steps < 1:
         raise ExcavatorError(f"--dt {args.dt:g} s is longer than --duration {args.duration:g} s")
+    electric = args.actuation == "electric"
+    args.gains = args.gains or ([900.0, 60.0] if electric else [400.0, 40.0])
     if args.actuation != "force" and args.batch is not None:
         raise ExcavatorError("--batch needs --actuation force")
     if args.actuation == "hydraulic":

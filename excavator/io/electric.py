@@ -24,7 +24,7 @@ LINES = (
     ("braking", "burnt in the braking resistor"),
     ("inverters", "lost in the inverters"),
     ("motors", "lost in the motors"),
-    ("rotors", "kept as the rotors' kinetic energy (its change)"),
+    ("rotors", "kept as the rotors' kinetic energy (J omega domega/dt)"),
     ("screws", "lost in the screws"),
     ("arm", "work on the arm (sum of F v)"),
 )
@@ -44,7 +44,6 @@ class ElectricTotals:
         self.peak_power, self.late_error, self.end = 0.0, 0.0, 0.0
         self.soc, self.samples = 1.0, 0
         self._last: ElectricPiece | None = None
-        self._kinetic: float | None = None
         self._share: list[np.ndarray] = []
         self._last_cycle: np.ndarray | None = None
 
@@ -59,12 +58,10 @@ class ElectricTotals:
             "braking": f.burnt,
             "inverters": f.inverter_loss.sum(axis=1),
             "motors": f.motor_loss.sum(axis=1),
+            "rotors": np.nansum(d.rotor_inertia * piece.speed * d.ratio * piece.rod, axis=1),
             "screws": np.nan_to_num(screw - piece.force * rate).sum(axis=1),
             "arm": arm.sum(axis=1),
         }
-
-    def _kinetic_of(self, piece: ElectricPiece, i: int) -> float:
-        return float(0.5 * self.drive.rotor_inertia * np.nansum(piece.speed[i] ** 2))
 
     def add(self, piece: ElectricPiece) -> None:
         """One piece; its first sample follows the last piece's last."""
@@ -75,17 +72,11 @@ class ElectricTotals:
             powers = {k: np.concatenate([last[k][-1:], v]) for k, v in powers.items()}
             t = np.concatenate([self._last.t[-1:], t])
         cycle = np.floor(t[:-1] / MOVE_PERIOD + 1e-9).astype(int)
-        kinetic = [self._kinetic_of(piece, i) for i in range(len(piece.t))]
-        if self._kinetic is not None:
-            kinetic = [self._kinetic, *kinetic]
         for k in np.unique(cycle):
             inside = cycle == k
             book = self.cycles.setdefault(int(k), dict.fromkeys([name for name, _ in LINES], 0.0))
             for name, power in powers.items():
                 book[name] += float(np.sum((power[1:] + power[:-1])[inside]) / 2 * self.dt)
-            change = np.diff(kinetic)[inside]
-            book["rotors"] += float(change.sum())
-        self._kinetic = kinetic[-1]
         self._heat(piece)
         self.limited |= piece.limited.any(axis=0) > 0
         self.overspeed |= piece.overspeed.any(axis=0)
