@@ -158,8 +158,35 @@ def test_nothing_unpublished_is_in_the_file(exact):
     assert exact.whole_machine is None and exact.bucket is None and exact.soil_density is None
     assert exact.linkage_masses is None and exact.links["base"].mass == 0.0
     assert set(exact.planar_links) == {"boom", "stick", "bucket"}
-    assert {exact.actuator_kind(n) for n in ("boom", "stick", "bucket")} == {"linear"}
+    assert {exact.actuator_kind(n) for n in ("boom", "stick", "bucket")} == {"electric"}
     assert "bore" not in exact.cylinders["boom"] and "swing" not in exact.cylinders
+    import yaml
+
+    raw = yaml.safe_load(machine_file("exact").read_text(encoding="utf-8"))
+
+    def leaves(node):
+        if isinstance(node, dict) and "value" in node:
+            yield node
+        elif isinstance(node, dict):
+            for child in node.values():
+                yield from leaves(child)
+
+    for leaf in leaves({k: v for k, v in raw.items() if k != "pins"}):
+        assert ("source" in leaf) != ("assumption" in leaf), leaf  # one, and only one
+
+
+def test_a_linear_actuator_has_no_force_model(tmp_path, capsys):
+    path = _edited(tmp_path, "electric:\n", "unused:\n")
+    text = path.read_text(encoding="utf-8").replace("kind: electric", "kind: linear")
+    lines = text.split("\nunused:\n")[0].splitlines()
+    path.write_text("\n".join(x for x in lines if "lead:" not in x) + "\n", encoding="utf-8")
+    params = load_parameters(path)
+    assert params.electric is None and params.actuator_kind("boom") == "linear"
+    assert main(["forces", "--params", str(path), "--samples", "3", "--format", "csv"]) == 0
+    rows = _csv(capsys.readouterr().out)
+    assert {r["pressure2"] for r in rows} == {""} and all(float(r["force2"]) > 0 for r in rows)
+    assert main(["simulate", "--actuation", "electric", "--params", str(path)]) == 2
+    assert "needs the electric section" in capsys.readouterr().err
 
 
 def test_the_side_view_move_is_eq_33s_form_turned_into_the_plane_and_its_derivatives_agree():
@@ -259,7 +286,7 @@ def test_a_fixed_swing_hydraulic_machine_runs_on_a_side_view_move_and_says_what_
         (["energy"], "hydraulics: missing section"),
         (["simulate", "--actuation", "hydraulic"], "hydraulics: missing section"),
         (["mjcf"], "needs the full inertia of every link"),
-        (["excite", "--iterations", "1"], "cylinders.boom is a linear actuator"),
+        (["excite", "--iterations", "1"], "cylinders.boom is an actuator of kind electric"),
     ],
 )
 def test_what_the_exact_machine_lacks_is_one_line_naming_it(argv, message, capsys, tmp_path):
@@ -286,7 +313,7 @@ def _edited(tmp_path, old: str, new: str):
     ("old", "new", "message"),
     [
         (
-            "kind: linear",
+            "kind: electric",
             "kind: pneumatic",
             "cylinders.boom.kind: unknown actuator kind 'pneumatic'",
         ),
@@ -312,7 +339,9 @@ def _edited(tmp_path, old: str, new: str):
             "cylinders.swing: the swing is fixed",
         ),
         (
-            "    kind: linear\n    min_length: {value: 0.905",
+            "    kind: electric\n    lead: {value: 2.5706931245, unit: mm/rev, symbol: p, "
+            'source: "[M] 2444.16 rad/s of motor per m/s of rod: 2 pi / 2444.16 m per '
+            'revolution"}\n    min_length: {value: 0.905',
             "    min_length: {value: 0.905",
             "cylinders.boom.bore: missing key",
         ),

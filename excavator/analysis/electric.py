@@ -120,9 +120,10 @@ flags 0 or 1, m)."""
 @dataclass(frozen=True, repr=False)
 class ElectricPiece(Frozen):
     """A piece of an electric simulation at ``t`` (N,): ``q``, ``qd``, rod ``force``, motor
-    ``speed`` and ``torque`` (held), each (N, 4); ``acceleration`` qdd (N, 4); the power
-    ``flows``; ``rod`` the rods' accelerations (m/s^2, (N, 4)); ``soc`` the battery's state of charge after each sample (N,); ``limited`` and
-    ``overspeed`` flags (N, 4); ``error`` point 3's distance from its reference (m)."""
+    ``speed`` and ``torque`` (held), each (N, 4); ``acceleration`` qdd (N, 4); ``rod`` the
+    rods' accelerations (m/s^2, (N, 4)); the power ``flows``; ``soc`` the battery's state of
+    charge after each sample (N,), 1 at the start; ``limited`` and ``overspeed`` flags
+    (N, 4); ``error`` point 3's distance from its reference (m)."""
 
     t: np.ndarray
     q: np.ndarray

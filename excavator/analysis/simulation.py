@@ -24,7 +24,7 @@ from excavator.hydraulics.cylinders import cylinder_lengths
 from excavator.hydraulics.forces import cylinder_forces, extension_rates, relief_force_limits
 from excavator.kinematics.frames import link_poses
 from excavator.kinematics.inverse import inverse_kinematics
-from excavator.kinematics.path import machine_move, move_path
+from excavator.kinematics.path import MOVE_PERIOD, machine_move, move_path
 from excavator.kinematics.rates import joint_rates
 from excavator.machine.parameters import Parameters
 
@@ -111,12 +111,17 @@ class Reference(Frozen):
         return Reference(self.dt, self.q[a:b], self.qd[a:b], self.qdd[a:b], start)
 
 
-def move_reference(params: Parameters, dt: float, steps: int, start: int = 0) -> Reference:
+def move_reference(
+    params: Parameters, dt: float, steps: int, start: int = 0, period: float = MOVE_PERIOD
+) -> Reference:
     """The move operation (eq. 33, eqs. 34-39) as a Reference at the samples ``start`` to
-    ``steps`` (both included) of dt."""
-    path = move_path(np.arange(start, steps + 1) * dt, machine_move(params))
+    ``steps`` (both included) of dt; its figure-of-eight taken in ``period`` (s) instead of
+    eq. 33's 3 s: the same path, slowed (or sped up) uniformly."""
+    scale = MOVE_PERIOD / period
+    path = move_path(np.arange(start, steps + 1) * dt * scale, machine_move(params))
     q = inverse_kinematics(params, path.p)
-    return Reference(dt, q, *joint_rates(params, q, path.pd, path.pdd), start)
+    rates = joint_rates(params, q, path.pd * scale, path.pdd * scale**2)
+    return Reference(dt, q, *rates, start)
 
 
 @dataclass

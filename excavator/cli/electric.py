@@ -45,7 +45,7 @@ def _run(args: argparse.Namespace) -> tuple[ExcavatorModel, Any, Iterator[Electr
     else:
 
         def reference(start: int, stop: int) -> Any:
-            return move_reference(plant.params, args.dt, stop - 1, start)
+            return move_reference(plant.params, args.dt, stop - 1, start, args.period)
 
     gains = getattr(args, "gains", None) or (900.0, 60.0)
     controller = ElectricController(load_model(plant.params, plant.payload_mass), drive, *gains)

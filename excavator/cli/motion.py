@@ -46,6 +46,10 @@ def _hydraulic(args: argparse.Namespace) -> tuple[Any, ExcavatorModel, float]:
     if args.trajectory is not None:
         reference = joint_reference(model, args.trajectory, args.dt)
         duration = (len(reference.q) - 1) * args.dt
+    elif args.period != 3.0:  # MOVE_PERIOD
+        from excavator.analysis.simulation import move_reference
+
+        reference = move_reference(model.params, args.dt, round(duration / args.dt), 0, args.period)
     sim, wall = hydraulic_run(model, args.dt, duration, args.feedback, args.spool, reference)
     return sim, model, wall
 
@@ -183,10 +187,10 @@ def _model_payload(args: argparse.Namespace, plant: ExcavatorModel) -> float:
     return resolve_payload(plant.params, args.controller_payload, args.soil_density)
 
 
-def _reference(params: Parameters, dt: float, steps: int, start: int, stop: int) -> Reference:
+def _reference(params: Parameters, dt: float, period: float, start: int, stop: int) -> Reference:
     from excavator.analysis.simulation import move_reference
 
-    return move_reference(params, dt, stop - 1, start)
+    return move_reference(params, dt, stop - 1, start, period)
 
 
 def _kept(pieces: Iterator[Simulation], kept: list[Simulation]) -> Iterator[Simulation]:
@@ -410,6 +414,7 @@ def _simulate_arguments(parser: argparse.ArgumentParser) -> None:
         "screws, from its electric section (default: force)",
     )
     options.hydraulic(parser)
+    options.period(parser)
     options.stance(parser)
     options.table_fit(parser)
     parser.add_argument(
@@ -493,6 +498,7 @@ def simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
         raise ExcavatorError(f"--dt {args.dt:g} s is longer than --duration {args.duration:g} s")
     electric = args.actuation == "electric"
     args.gains = args.gains or ([900.0, 60.0] if electric else [400.0, 40.0])
+    _period_or_trajectory(args)
     if args.actuation != "force" and args.batch is not None:
         raise ExcavatorError("--batch needs --actuation force")
     if args.actuation == "hydraulic":
@@ -519,7 +525,7 @@ def simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
     controller = ComputedTorque(load_model(plant.params, _model_payload(args, plant)), *args.gains)
     out = outputs.open(args.output)
     html = None if args.html is None else outputs.open(args.html)
-    reference = partial(_reference, plant.params, args.dt, steps)
+    reference = partial(_reference, plant.params, args.dt, args.period)
     start = reference(0, 1)
     pieces = _stepper(plant.params)(
         plant,
@@ -577,6 +583,7 @@ def _energy_arguments(parser: argparse.ArgumentParser) -> None:
         default="rk4",
         help="electric actuation: the integrator (default: rk4)",
     )
+    options.period(parser)
     parser.add_argument(
         "--duration",
         metavar="S",
@@ -592,7 +599,13 @@ def _energy_arguments(parser: argparse.ArgumentParser) -> None:
     options.output(parser)
 
 
+def _period_or_trajectory(args: argparse.Namespace) -> None:
+    if args.trajectory is not None and args.period != 3.0:
+        raise ExcavatorError("--period slows the move: a --trajectory file has its own times")
+
+
 def energy(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    _period_or_trajectory(args)
     if args.actuation == "electric":
         from excavator.cli.electric import electric_energy
 

@@ -248,6 +248,21 @@ def stance(parser: argparse.ArgumentParser) -> None:
     )
 
 
+period_seconds = number(lambda x: 0.3 <= x <= 3600, "a period from 0.3 to 3600 s")
+
+
+def period(parser: argparse.ArgumentParser) -> None:
+    """``--period S``: the move's figure-of-eight slowed (or sped up) uniformly."""
+    parser.add_argument(
+        "--period",
+        metavar="S",
+        type=period_seconds,
+        default=3.0,
+        help="take the move's figure-of-eight in S seconds: the same path as eq. 33's 3 s, "
+        "slowed or sped up uniformly (default: 3)",
+    )
+
+
 def hydraulic(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--feedback",

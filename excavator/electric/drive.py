@@ -94,7 +94,7 @@ def drive_of(params: Parameters, what: str = "--actuation electric") -> Drive:
     if other:
         raise ParameterError(
             f"{params.path.name}: {what} needs every actuator electric, and cylinders."
-            f"{other[0]} is {params.actuator_kind(other[0])}"
+            f"{other[0]} is an actuator of kind {params.actuator_kind(other[0])}"
         )
     lead = np.array([params.cylinders.get(n, {}).get("lead", np.nan) for n in JOINT_NAMES])
     motor = e["motor"]

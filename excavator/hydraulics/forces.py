@@ -52,8 +52,8 @@ def per_cylinder(params: Parameters, key: str, lenient: bool = False) -> np.ndar
         if name in params.cylinders and key not in params.cylinders[name] and not lenient:
             raise ParameterError(
                 f"{params.path.name}: this needs the {key} of each cylinder, and "
-                f"cylinders.{name} is a {params.actuator_kind(name)} actuator, which has none "
-                "(its kind must be hydraulic)"
+                f"cylinders.{name} is an actuator of kind {params.actuator_kind(name)}, which "
+                "has none (its kind must be hydraulic)"
             )
     return np.array([params.cylinders.get(c, {}).get(key, np.nan) for c in CYLINDERS])
 

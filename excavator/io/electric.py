@@ -158,7 +158,8 @@ def electric_summary(totals: ElectricTotals, wall: float) -> str:
             if flagged
             else "Within every limit. "
         )
-        + f"Battery: {book['battery']:.1f} J over {totals.end:g} s, peak {totals.peak_power / 1e3:.2f} kW, "
+        + f"Battery: {book['battery']:.1f} J over {totals.end:g} s, peak "
+        f"{totals.peak_power / 1e3:.2f} kW, "
         f"state of charge {100 * totals.soc:.4f} %; {hours:.1f} h per charge at this rate. "
         f"Heat, the cycle repeated (tau {thermal.tau / 60:.1f} min): {heats}. "
         f"Simulated {totals.end:g} s in {wall:.2f} s."

@@ -49,11 +49,14 @@ MACHINES = (
         "the eXact project's planar model of a Volvo ECR25 Electric front with electric "
         "linear actuators (not the catalogue ECR25)",
         "GitHub xuexianlim/eXactMPC: Python/excavatorConstants.py at commit 37ded62c (points, "
-        "masses, centres of mass, pitch inertias, ground) and MATLAB/simulation.m at commit "
-        "b118d750 (actuator and joint ranges)",
-        "the boom swing (fixed), inertia about all but the pitch axis, the actuators' force "
-        "model (kind linear: no bore, rod or relief), the circuit, bucket section, soil, whole "
-        "machine and linkage masses: absent, not assumed; the move is fitted (fit-move)",
+        "masses, centres of mass, pitch inertias, ground), MATLAB/simulation.m at commit "
+        "b118d750 (actuator and joint ranges), Python/excavatorModel.py at commit 335d372c "
+        "(the actuators' lead, efficiency and motor torque limits); the battery from Volvo CE "
+        "(CONEXPO-CON/AGG News, 28 September 2021)",
+        "the boom swing (fixed), inertia about all but the pitch axis, a circuit (the actuators "
+        "are electric), bucket section, soil, whole machine and linkage masses: absent, not "
+        "assumed; the motors' and inverter's efficiency, rotor inertia, top speed, battery "
+        "resistance, braking and temperatures: labelled assumptions; the move is fitted",
     ),
 )
 """Every shipped machine; the first is the default."""

@@ -164,7 +164,7 @@ _LINK = {
 }
 _STROKE = _fields(_LENGTH, "min_length", "max_length")
 _CYLINDER = {**_fields(_DIAMETER, "bore", "rod"), **_STROKE}
-ACTUATOR_KINDS = {
+ACTUATOR_KINDS: dict[str, dict[str, Any]] = {
     "hydraulic": _CYLINDER,
     "linear": _STROKE,
     "electric": {**_STROKE, "lead": (_POSITIVE, "mm/rev")},
@@ -639,7 +639,7 @@ def require_hydraulic(params: Parameters, what: str) -> None:
     if other:
         raise ParameterError(
             f"{params.path.name}: {what} needs hydraulic cylinders (bore, rod and relief), and "
-            f"cylinders.{other[0]} is a {params.actuator_kind(other[0])} actuator"
+            f"cylinders.{other[0]} is an actuator of kind {params.actuator_kind(other[0])}"
         )
     if params.circuit is None:
         raise ParameterError(
