@@ -15,10 +15,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from excavator.analysis.electric import ElectricController, accelerations, electric_pieces
+from excavator.analysis.electric import ElectricController, electric_pieces
 from excavator.analysis.simulation import ComputedTorque, Reference, move_reference, simulate_pieces
 from excavator.cli import main
-from excavator.dynamics.algorithms import gravity_torques, inverse_dynamics
+from excavator.dynamics.algorithms import gravity_torques
 from excavator.dynamics.model import load_model
 from excavator.electric.drive import OVERSPEED, drive_of
 from excavator.electric.power import battery_of
