@@ -57,6 +57,11 @@ def _run(args: argparse.Namespace) -> tuple[ExcavatorModel, Any, Iterator[Electr
     return plant, drive, pieces
 
 
+def _period(args: argparse.Namespace) -> float:
+    """The cycle's period (s): the move's, or a trajectory's whole length."""
+    return args.period if args.trajectory is None else float("inf")
+
+
 def _what(args: argparse.Namespace, plant: ExcavatorModel) -> str:
     loop = "the move" if args.trajectory is None else args.trajectory.name
     return (
@@ -72,7 +77,7 @@ def electric_simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
 
     started = time.perf_counter()
     plant, drive, pieces = _run(args)
-    totals = ElectricTotals(plant.params, drive, args.dt)
+    totals = ElectricTotals(plant.params, drive, args.dt, _period(args))
 
     def matrices() -> Iterator[np.ndarray]:
         for piece in pieces:
@@ -100,7 +105,7 @@ def electric_energy(args: argparse.Namespace, outputs: Outputs) -> Failures:
     from excavator.io.electric import ElectricTotals, ledger_text
 
     plant, drive, pieces = _run(args)
-    totals = ElectricTotals(plant.params, drive, args.dt)
+    totals = ElectricTotals(plant.params, drive, args.dt, _period(args))
     for piece in pieces:
         totals.add(piece)
     head = f"Energy ledger, {_what(args, plant)[0].lower()}{_what(args, plant)[1:]}"

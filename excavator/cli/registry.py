@@ -78,6 +78,7 @@ class Command:
 
 ROOMS = (
     ("the motion", "excavator.cli.motion"),
+    ("actuation", "excavator.cli.actuators"),
     ("the machine", "excavator.cli.machine"),
     ("limits", "excavator.cli.limits"),
     ("digging", "excavator.cli.digging"),

@@ -33,11 +33,13 @@ LINES = (
 
 class ElectricTotals:
     """The ledger and summary of an electric run, gathered piece by piece in time order:
-    each line's energy per cycle of MOVE_PERIOD (J), the peaks, the flags, the heating of
-    the last whole cycle, point 3's error after 1 s."""
+    each line's energy (J) per cycle of ``period`` (s; default the move's, MOVE_PERIOD),
+    the peaks, the flags, the heating of the last whole cycle, point 3's error after 1 s."""
 
-    def __init__(self, params: Parameters, drive: Drive, dt: float) -> None:
-        self.params, self.drive, self.dt = params, drive, dt
+    def __init__(
+        self, params: Parameters, drive: Drive, dt: float, period: float = MOVE_PERIOD
+    ) -> None:
+        self.params, self.drive, self.dt, self.period = params, drive, dt, period
         self.cycles: dict[int, dict[str, float]] = {}
         self.limited, self.overspeed = np.zeros(4, dtype=bool), np.zeros(4, dtype=bool)
         self.peak_torque, self.peak_speed = np.zeros(4), np.zeros(4)
@@ -71,7 +73,7 @@ class ElectricTotals:
             last = self._powers(self._last)
             powers = {k: np.concatenate([last[k][-1:], v]) for k, v in powers.items()}
             t = np.concatenate([self._last.t[-1:], t])
-        cycle = np.floor(t[:-1] / MOVE_PERIOD + 1e-9).astype(int)
+        cycle = np.floor(t[:-1] / self.period + 1e-9).astype(int)
         for k in np.unique(cycle):
             inside = cycle == k
             book = self.cycles.setdefault(int(k), dict.fromkeys([name for name, _ in LINES], 0.0))
@@ -100,10 +102,10 @@ class ElectricTotals:
     def _heat(self, piece: ElectricPiece) -> None:
         """Keep the heating of the cycle under way; a finished cycle becomes the last one."""
         share = heating(self.drive, piece.torque)
-        per_cycle = round(MOVE_PERIOD / self.dt)
+        per_cycle = round(self.period / self.dt) if np.isfinite(self.period) else 0
         start = self.samples
         for i in range(len(share)):
-            if (start + i) % per_cycle == 0 and self._share:
+            if per_cycle and (start + i) % per_cycle == 0 and self._share:
                 self._last_cycle = np.array(self._share)
                 self._share = []
             self._share.append(share[i])
@@ -169,7 +171,8 @@ def electric_summary(totals: ElectricTotals, wall: float) -> str:
 def ledger_text(totals: ElectricTotals, plant: ExcavatorModel, head: str, fmt: str) -> str:
     """The ledger per run and per cycle, as a table or JSON."""
     book, cycles = totals.whole(), totals.cycles
-    full = [c for k, c in sorted(cycles.items()) if (k + 1) * MOVE_PERIOD <= totals.end + 1e-9]
+    ends = {k: (k + 1) * totals.period for k in cycles}
+    full = [c for k, c in sorted(cycles.items()) if ends[k] <= totals.end + 1e-9]
     if fmt == "json":
         return json.dumps(
             {

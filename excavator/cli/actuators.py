@@ -1,0 +1,218 @@
+"""``excavator compare``: hydraulic and electric actuation on one machine and one motion
+(``excavator.analysis.comparison``), each cycle's energy from its source, where it went, the
+peak power and the hours a battery gives."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from typing import TYPE_CHECKING, Any
+
+from excavator.cli import options
+from excavator.cli.common import machine_model, need_engine, say, write_text
+from excavator.cli.registry import Command, Failures
+
+if TYPE_CHECKING:
+    from excavator.dynamics.model import ExcavatorModel
+    from excavator.io.output import Outputs
+
+__all__ = ["COMMANDS"]
+
+PUMP_DRIVE = 0.90
+"""Battery to pump shaft of an electric motor and its inverter driving the hydraulic
+machine's pump, for its hours per charge: an assumption (no figure reached from here)."""
+
+
+def _arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--motor",
+        metavar="MACHINE",
+        default="exact",
+        help="the shipped machine whose electric section (motor, screw, battery) sizes the "
+        "electric actuators (default: exact)",
+    )
+    parser.add_argument(
+        "--period",
+        metavar="S",
+        type=options.period_seconds,
+        help="the move's period (default: the shortest the circuit follows, by bisection)",
+    )
+    parser.add_argument(
+        "--dt", metavar="S", type=options.step, default=1e-3, help="control step (default: 0.001)"
+    )
+    options.formats(parser, "table", "json")
+    options.output(parser)
+
+
+def _follows(model: ExcavatorModel, dt: float, period: float) -> tuple[Any, float]:
+    """The hydraulic run of the move at ``period`` for two periods, and point 3's largest
+    error after the first second (m)."""
+    from excavator.analysis.simulation import move_reference
+    from excavator.cli.common import hydraulic_run
+
+    steps = round(2 * period / dt)
+    reference = move_reference(model.params, dt, steps, 0, period)
+    sim, _ = hydraulic_run(model, dt, 2 * period, 10.0, None, reference)
+    late = sim.column("t") >= 1.0
+    return sim, float(sim.column("error")[late].max())
+
+
+def _electric(model: ExcavatorModel, variant: Any, dt: float, period: float) -> Any:
+    """The electric run of the move at ``period`` for two periods, gathered."""
+    import numpy as np
+
+    from excavator.analysis.electric import ElectricController, electric_pieces
+    from excavator.analysis.simulation import move_reference
+    from excavator.dynamics.model import load_model
+    from excavator.electric.drive import drive_of
+    from excavator.electric.power import battery_of
+    from excavator.io.electric import ElectricTotals
+
+    plant = load_model(variant, model.payload_mass)
+    drive = drive_of(variant, "compare")
+    steps = round(2 * period / dt)
+    reference = move_reference(variant, dt, steps, 0, period)
+    x0 = np.concatenate([reference.q[0], reference.qd[0]])
+    controller = ElectricController(plant, drive)
+    totals = ElectricTotals(variant, drive, dt, period)
+    for piece in electric_pieces(
+        plant, controller, battery_of(variant), reference.piece, x0, steps
+    ):
+        totals.add(piece)
+    return totals
+
+
+def compare(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    from excavator.analysis.actuation import cycle_ledgers
+    from excavator.analysis.comparison import FOLLOWS, electric_variant, shortest_period, top_speeds
+    from excavator.hydraulics.circuit import circuit_of
+    from excavator.machine.catalogue import machine_file
+    from excavator.machine.parameters import load_parameters
+
+    need_engine("compare")
+    model = machine_model(args)
+    motor = load_parameters(machine_file(args.motor))
+    variant = electric_variant(model.params, motor)
+    period = args.period
+    if period is None:
+        period = shortest_period(lambda p: _follows(model, args.dt, p)[1] <= FOLLOWS)
+        say(f"compare: the circuit follows the move at {period:.2f} s and slower")
+    sim, error = _follows(model, args.dt, period)
+    hydraulic = cycle_ledgers(sim, circuit_of(model.params).pump_efficiency, period)[-1]
+    totals = _electric(model, variant, args.dt, period)
+    result = _result(model, variant, period, error, hydraulic, totals, top_speeds(variant))
+    return write_text(
+        outputs, args, _text(result) if args.format == "table" else json.dumps(result, indent=1)
+    )
+
+
+def _result(
+    model: ExcavatorModel,
+    variant: Any,
+    period: float,
+    error: float,
+    hydraulic: Any,
+    totals: Any,
+    top: Any,
+) -> dict[str, Any]:
+    """The comparison as numbers (SI, per cycle)."""
+    from excavator.hydraulics.cylinders import CYLINDERS
+
+    assert variant.electric is not None
+    capacity = variant.electric["battery"]["capacity"]
+    cycle = totals.cycles[max(totals.cycles)]
+    electric_from = cycle["battery"]
+    shaft = hydraulic.shaft
+
+    def hours(energy: float) -> float:
+        return float("inf") if energy <= 0 else capacity / (energy / period) / 3600
+
+    groups: dict[str, float] = {}
+    for line, value in hydraulic.lines.items():
+        key = line.split(",")[0]
+        groups[key] = groups.get(key, 0.0) + value
+    return {
+        "machine": model.params.path.name,
+        "period_s": period,
+        "hydraulic": {
+            "source": "pump shaft",
+            "energy_J": shaft,
+            "lines_J": groups,
+            "tracking_error_m": error,
+            "hours_per_battery": hours(shaft / PUMP_DRIVE),
+            "pump_drive_efficiency": PUMP_DRIVE,
+        },
+        "electric": {
+            "source": "battery",
+            "energy_J": electric_from,
+            "lines_J": {k: v for k, v in cycle.items() if k != "battery"},
+            "tracking_error_m": totals.late_error,
+            "peak_power_W": totals.peak_power,
+            "hours_per_battery": hours(electric_from),
+            "leads_mm": {
+                c: 1e3 * variant.cylinders[c]["lead"] for c in CYLINDERS if c in variant.cylinders
+            },
+            "top_rod_speed_m_s": dict(zip(CYLINDERS, map(float, top), strict=True)),
+            "peak_motor_speed_rad_s": dict(
+                zip(CYLINDERS, map(float, totals.peak_speed), strict=True)
+            ),
+            "at_a_limit": [
+                c for k, c in enumerate(CYLINDERS) if totals.limited[k] or totals.overspeed[k]
+            ],
+        },
+        "battery_kWh": capacity / 3.6e6,
+    }
+
+
+def _row(label: str, hydraulic: Any, electric: Any, spec: str = "") -> str:
+    return f"{label:<34}{hydraulic:>14{spec}}{electric:>14{spec}}"
+
+
+def _text(r: dict[str, Any]) -> str:
+    h, e = r["hydraulic"], r["electric"]
+    lines = [
+        f"Hydraulic against electric actuation on {r['machine']}: the move in "
+        f"{r['period_s']:.2f} s (the same path as eq. 33's, slowed uniformly), the second cycle",
+        "",
+        _row("", "hydraulic", "electric"),
+        _row("from", h["source"], e["source"]),
+        _row("energy per cycle [J]", h["energy_J"], e["energy_J"], ".1f"),
+        _row(
+            "point 3 off its path [mm]",
+            1e3 * h["tracking_error_m"],
+            1e3 * e["tracking_error_m"],
+            ".2f",
+        ),
+        _row(
+            f"hours per {r['battery_kWh']:g} kWh",
+            h["hours_per_battery"],
+            e["hours_per_battery"],
+            ".1f",
+        ),
+        "",
+        "Where the hydraulic cycle's energy went [J]:",
+        *(f"  {k:<32}{v:>12.1f}" for k, v in h["lines_J"].items()),
+        "Where the electric cycle's energy went [J]:",
+        *(f"  {k:<32}{v:>12.1f}" for k, v in e["lines_J"].items()),
+        "",
+        f"Electric peak power {e['peak_power_W'] / 1e3:.2f} kW. Leads [mm]: "
+        + ", ".join(f"{c} {v:.3f}" for c, v in e["leads_mm"].items())
+        + f". At a limit: {', '.join(e['at_a_limit']) or 'none'}. The hydraulic hours assume a "
+        f"pump driven from the battery at {h['pump_drive_efficiency']:.0%} (an assumption).",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+COMPARE = Command(
+    "compare",
+    "hydraulic and electric actuation on one machine and motion (needs the [engine] extra)",
+    _arguments,
+    compare,
+    (
+        "excavator compare --period 6 --dt 0.002",
+        "excavator compare --format json",
+    ),
+    machine=True,
+)
+
+COMMANDS = (COMPARE,)

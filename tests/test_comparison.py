@@ -1,0 +1,59 @@
+"""Hydraulic against electric actuation (``excavator compare``): the sizing rule by hand,
+the bisection, and the comparison's own sums."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from excavator.analysis.comparison import PERIOD_STEP, electric_variant, shortest_period, top_speeds
+from excavator.cli import main
+from excavator.electric.drive import drive_of
+from excavator.machine.catalogue import machine_file
+from excavator.machine.parameters import load_parameters
+
+PEAK, ETA, TOP = 60.2614, 0.64, 495.0  # eXact's peak torque at standstill (N m), screw, speed
+RELIEF = 21e6  # Pa, the paper's file
+BORES = {"swing": 0.060, "boom": 0.070, "stick": 0.060, "bucket": 0.060}  # m, the paper's file
+
+
+@pytest.fixture(scope="module")
+def variant():
+    return electric_variant(load_parameters(), load_parameters(machine_file("exact")))
+
+
+def test_each_lead_is_the_longest_whose_peak_force_covers_the_iso_6015_force(variant):
+    drive = drive_of(variant)
+    for k, (name, bore) in enumerate(BORES.items()):
+        force = RELIEF * math.pi * bore**2 / 4  # p A_cap
+        lead = 2 * math.pi * PEAK * ETA / force
+        assert variant.cylinders[name]["lead"] == pytest.approx(lead, rel=1e-12), name
+        peak_force = drive.ratio[k] * drive.limit("peak", np.zeros(1))[0] * drive.efficiency
+        assert peak_force == pytest.approx(force, rel=1e-12), name
+    assert top_speeds(variant)[1] == pytest.approx(
+        2 * math.pi * PEAK * ETA / (RELIEF * math.pi * 0.035**2) * TOP / (2 * math.pi)
+    )
+    assert variant.circuit is None and set(variant.kinds.values()) == {"electric"}
+
+
+@pytest.mark.parametrize("threshold", [2.0, 3.0, 7.77, 13.3])
+def test_the_shortest_period_is_found_to_its_step(threshold):
+    found = shortest_period(lambda period: period >= threshold)
+    assert found >= threshold and found - max(threshold, 3.0) <= PERIOD_STEP + 1e-12
+
+
+def test_compare_adds_up(capsys):
+    argv = ["compare", "--period", "6", "--dt", "0.002", "--format", "json"]
+    assert main(argv) == 0
+    result = json.loads(capsys.readouterr().out)
+    e, h = result["electric"], result["hydraulic"]
+    spent = sum(e["lines_J"].values())
+    assert spent == pytest.approx(e["energy_J"], rel=5e-3)
+    assert sum(h["lines_J"].values()) == pytest.approx(h["energy_J"], rel=5e-3)
+    capacity = result["battery_kWh"] * 3.6e6
+    assert e["hours_per_battery"] == pytest.approx(capacity / (e["energy_J"] / 6) / 3600)
+    assert h["hours_per_battery"] == pytest.approx(capacity / (h["energy_J"] / 0.9 / 6) / 3600)
+    assert e["tracking_error_m"] < 0.01 and not e["at_a_limit"]
