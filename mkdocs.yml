@@ -23,6 +23,7 @@ nav:
       - The move operation: guide/move-operation.md
       - Three formulations: guide/formulations.md
       - Hydraulic actuation: guide/hydraulic-actuation.md
+      - Electric actuation: guide/electric-actuation.md
       - Simulation and control: guide/simulation.md
       - Conventions and assumptions: guide/conventions.md
       - How the numbers are checked: checks.md
@@ -63,6 +64,7 @@ plugins:
 exclude_docs: |
   gen_cli.py
   gen_formats.py
+  scripts/
 validation:
   omitted_files: warn
   absolute_links: warn

@@ -278,7 +278,6 @@ def test_a_fixed_swing_hydraulic_machine_runs_on_a_side_view_move_and_says_what_
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
-        (["digging-forces"], "digging forces at relief (ISO 6015) needs hydraulic cylinders"),
         (["forces", "--payload", "sae"], "needs the bucket section"),
         (["lift-chart"], "no whole_machine section"),
         (["slew"], "no whole_machine section"),
@@ -362,3 +361,18 @@ def test_bad_machine_files_are_one_line(tmp_path, capsys, old, new, message):
     assert main(["forces", "--params", str(path)]) == 2
     out, err = capsys.readouterr()
     assert out == "" and err.count("\n") == 1 and message in err, err
+
+
+def test_digging_forces_of_electric_actuators_are_at_their_peak_torque(exact, capsys):
+    """2444.16 rad/s per m/s, 60.2614 N m of peak at standstill, 0.64 (excavatorModel.py)."""
+    from excavator.analysis.digging import digging_forces
+
+    forces = digging_forces(exact)
+    push = 2444.16 * 60.2614 * 0.64  # N at the rod
+    _, dl_dq = cylinder_lengths(
+        exact, np.column_stack([np.zeros(181), np.zeros(181), np.zeros(181), forces.bucket_angle])
+    )
+    assert forces.breakout == pytest.approx(push * np.abs(dl_dq[:, 3]) / 0.567, rel=1e-6)
+    assert "peak torque" in forces.limit
+    assert main(["digging-forces", "--machine", "exact"]) == 0
+    assert "at the motors' peak torque" in capsys.readouterr().out

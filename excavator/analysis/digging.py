@@ -31,12 +31,14 @@ takes the bucket position of largest force, which depends on how far the bucket 
 class DiggingForces(Frozen):
     """Tip forces (N) over joint angles (rad): ``breakout`` over the bucket angle
     ``bucket_angle``, and ``tearout`` over the stick angle ``stick_angle``; the maxima are
-    ``bucket_breakout`` and ``arm_tearout``."""
+    ``bucket_breakout`` and ``arm_tearout``; ``limit`` says what bounds the actuators' force
+    (the relief pressure, or electric motors' peak torque)."""
 
     bucket_angle: np.ndarray
     breakout: np.ndarray
     stick_angle: np.ndarray
     tearout: np.ndarray
+    limit: str = ""
 
     @property
     def bucket_breakout(self) -> float:
@@ -79,9 +81,8 @@ def digging_forces(params: Parameters, samples: int = 181) -> DiggingForces:
     """Bucket breakout over the bucket's range and arm tear-out over the stick's, at relief.
 
     ``samples`` angles per curve, checked against the memory budget first."""
-    require_hydraulic(params, "digging forces at relief (ISO 6015)")
+    at_relief, limit = _pushing(params)
     require(samples * BYTES_PER_SAMPLE, f"digging-force curves of {samples} angles")
-    _, at_relief = relief_force_limits(params)
     l23, l34 = params.chain["l_23"], params.chain["l_34"]
     middle = (params.lower_limits + params.upper_limits) / 2
     bucket = _sweep(params, 3, samples, middle)
@@ -91,4 +92,20 @@ def digging_forces(params: Parameters, samples: int = 181) -> DiggingForces:
     _, dl_dq = cylinder_lengths(params, stick)
     radius = np.hypot(l23 + l34 * np.cos(TEAROUT_BUCKET_ANGLE), l34 * np.sin(TEAROUT_BUCKET_ANGLE))
     tearout = at_relief[2] * np.abs(dl_dq[:, 2]) / radius
-    return DiggingForces(bucket[:, 3], breakout, stick[:, 2], tearout)
+    return DiggingForces(bucket[:, 3], breakout, stick[:, 2], tearout, limit)
+
+
+def _pushing(params: Parameters) -> tuple[np.ndarray, str]:
+    """Each actuator's largest pushing force (N), (4,), and what sets it: a hydraulic
+    cylinder's relief pressure on its cap side, p A_cap; an electric actuator's peak motor
+    torque at standstill through its screw, (2 pi / lead) T_peak(0) eta."""
+    kinds = {params.actuator_kind(n) for n in params.cylinders}
+    if kinds == {"electric"}:
+        from excavator.electric.drive import drive_of
+
+        drive = drive_of(params, "digging forces")
+        peak = drive.limit("peak", np.zeros(4))
+        return drive.ratio * peak * drive.efficiency, "the motors' peak torque at standstill"
+    require_hydraulic(params, "digging forces at relief (ISO 6015)")
+    _, push = relief_force_limits(params)
+    return push, f"relief pressure {params.relief_pressure / 1e6:g} MPa"

@@ -98,9 +98,13 @@ def compare(args: argparse.Namespace, outputs: Outputs) -> Failures:
         period = shortest_period(lambda p: _follows(model, args.dt, p)[1] <= FOLLOWS)
         say(f"compare: the circuit follows the move at {period:.2f} s and slower")
     sim, error = _follows(model, args.dt, period)
-    hydraulic = cycle_ledgers(sim, circuit_of(model.params).pump_efficiency, period)[-1]
+    efficiency = circuit_of(model.params).pump_efficiency
+    hydraulic = cycle_ledgers(sim, efficiency, period)[-1]
+    second = sim.column("t") >= period
+    shaft_power = sim.column("pump_pressure") * sim.column("pump_flow") / efficiency
+    peak = float(shaft_power[second].max())
     totals = _electric(model, variant, args.dt, period)
-    result = _result(model, variant, period, error, hydraulic, totals, top_speeds(variant))
+    result = _result(model, variant, period, (error, peak), hydraulic, totals, top_speeds(variant))
     return write_text(
         outputs, args, _text(result) if args.format == "table" else json.dumps(result, indent=1)
     )
@@ -110,12 +114,13 @@ def _result(
     model: ExcavatorModel,
     variant: Any,
     period: float,
-    error: float,
+    tracking: tuple[float, float],
     hydraulic: Any,
     totals: Any,
     top: Any,
 ) -> dict[str, Any]:
-    """The comparison as numbers (SI, per cycle)."""
+    """The comparison as numbers (SI, per cycle); ``tracking`` is the hydraulic run's largest
+    error after 1 s (m) and its pump shaft's peak power (W)."""
     from excavator.hydraulics.cylinders import CYLINDERS
 
     assert variant.electric is not None
@@ -138,7 +143,8 @@ def _result(
             "source": "pump shaft",
             "energy_J": shaft,
             "lines_J": groups,
-            "tracking_error_m": error,
+            "tracking_error_m": tracking[0],
+            "peak_power_W": tracking[1],
             "hours_per_battery": hours(shaft / PUMP_DRIVE),
             "pump_drive_efficiency": PUMP_DRIVE,
         },
@@ -156,11 +162,24 @@ def _result(
             "peak_motor_speed_rad_s": dict(
                 zip(CYLINDERS, map(float, totals.peak_speed), strict=True)
             ),
+            "heat": _heat(totals),
             "at_a_limit": [
                 c for k, c in enumerate(CYLINDERS) if totals.limited[k] or totals.overspeed[k]
             ],
         },
         "battery_kWh": capacity / 3.6e6,
+    }
+
+
+def _heat(totals: Any) -> dict[str, str]:
+    """Per motor, the cycle repeated: continuous, or the hours to the limit temperature."""
+    from excavator.hydraulics.cylinders import CYLINDERS
+
+    heat = totals.heat()
+    return {
+        c: "continuous" if heat.continuous[k] else f"limit after {heat.hours[k]:.2f} h"
+        for k, c in enumerate(CYLINDERS)
+        if c in totals.params.cylinders
     }
 
 
@@ -183,6 +202,7 @@ def _text(r: dict[str, Any]) -> str:
             1e3 * e["tracking_error_m"],
             ".2f",
         ),
+        _row("peak power [kW]", h["peak_power_W"] / 1e3, e["peak_power_W"] / 1e3, ".2f"),
         _row(
             f"hours per {r['battery_kWh']:g} kWh",
             h["hours_per_battery"],
@@ -195,9 +215,12 @@ def _text(r: dict[str, Any]) -> str:
         "Where the electric cycle's energy went [J]:",
         *(f"  {k:<32}{v:>12.1f}" for k, v in e["lines_J"].items()),
         "",
-        f"Electric peak power {e['peak_power_W'] / 1e3:.2f} kW. Leads [mm]: "
+        "Leads [mm]: "
         + ", ".join(f"{c} {v:.3f}" for c, v in e["leads_mm"].items())
-        + f". At a limit: {', '.join(e['at_a_limit']) or 'none'}. The hydraulic hours assume a "
+        + f". At a limit: {', '.join(e['at_a_limit']) or 'none'}. The cycle repeated, the "
+        "motors' heat: "
+        + ", ".join(f"{c} {v}" for c, v in e["heat"].items())
+        + ". The hydraulic hours assume a "
         f"pump driven from the battery at {h['pump_drive_efficiency']:.0%} (an assumption).",
     ]
     return "\n".join(lines) + "\n"

@@ -107,8 +107,7 @@ def digging_report(params: Parameters, forces: DiggingForces, fmt: str) -> str:
     if fmt == "json":
         return _json(summary)
     lines = [
-        f"Digging forces at relief pressure {params.relief_pressure / 1e6:g} MPa "
-        "(ISO 6015 style, force at the tooth tip)",
+        f"Digging forces at {forces.limit} (ISO 6015 style, force at the tooth tip)",
         f"  bucket breakout  {forces.bucket_breakout / 1e3:7.2f} kN at bucket angle "
         f"{summary['bucket_breakout_angle']:.1f} deg",
         f"  arm tear-out     {forces.arm_tearout / 1e3:7.2f} kN at stick angle "
