@@ -57,3 +57,18 @@ def test_compare_adds_up(capsys):
     assert e["hours_per_battery"] == pytest.approx(capacity / (e["energy_J"] / 6) / 3600)
     assert h["hours_per_battery"] == pytest.approx(capacity / (h["energy_J"] / 0.9 / 6) / 3600)
     assert e["tracking_error_m"] < 0.01 and not e["at_a_limit"]
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--motor", "paper"], "this file has none"),
+        (["--motor", "exakt"], "did you mean exact?"),
+        (["--machine", "exact"], "needs hydraulic cylinders"),
+        (["--period", "0.1"], "must be a period from 0.3 to 3600 s"),
+    ],
+)
+def test_bad_comparisons_are_one_line(argv, message, capsys):
+    assert main(["compare", "--period", "6", *argv]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1 and message in err, err

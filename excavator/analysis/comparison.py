@@ -19,6 +19,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from excavator.errors import ParameterError
 from excavator.hydraulics.cylinders import CYLINDERS
 from excavator.hydraulics.forces import relief_force_limits
 from excavator.machine.parameters import Parameters, require_hydraulic
@@ -36,7 +37,11 @@ def electric_variant(params: Parameters, motor: Parameters) -> Parameters:
     """``params`` with its hydraulic cylinders replaced by electric actuators: ``motor``'s
     electric section on each, the leads by the module docstring's rule (m per revolution)."""
     require_hydraulic(params, "sizing electric actuators against its cylinders")
-    assert motor.electric is not None
+    if motor.electric is None:
+        raise ParameterError(
+            f"{motor.path.name}: the motor of the electric actuators comes from a machine's "
+            "electric section, and this file has none"
+        )
     _, push = relief_force_limits(params)  # p A_cap, N
     peak = float(np.polynomial.polynomial.polyval(0.0, motor.electric["motor"]["peak"]))
     eta = motor.electric["screw"]["efficiency"]
