@@ -451,12 +451,7 @@ def _simulate_arguments(parser: argparse.ArgumentParser) -> None:
         default=1e-3,
         help="control and integration step (default: 0.001)",
     )
-    parser.add_argument(
-        "--integrator",
-        choices=("rk4", "euler"),
-        default="rk4",
-        help="RK4, or semi-implicit Euler for long runs (default: rk4)",
-    )
+    _integrator(parser)
     parser.add_argument(
         "--batch",
         metavar="N",
@@ -569,6 +564,16 @@ def simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
     return ()
 
 
+def _integrator(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--integrator",
+        choices=("rk4", "euler"),
+        default="rk4",
+        help="RK4, or semi-implicit Euler for long runs (default: rk4; force and electric "
+        "actuation)",
+    )
+
+
 def _energy_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--actuation",
@@ -577,12 +582,7 @@ def _energy_arguments(parser: argparse.ArgumentParser) -> None:
         help="hydraulic: the circuit's ledger, from the pump's shaft (needs the [engine] "
         "extra); electric: from the battery (default: hydraulic)",
     )
-    parser.add_argument(
-        "--integrator",
-        choices=("rk4", "euler"),
-        default="rk4",
-        help="electric actuation: the integrator (default: rk4)",
-    )
+    _integrator(parser)
     options.period(parser)
     parser.add_argument(
         "--duration",
