@@ -9,7 +9,7 @@ import yaml
 
 import excavator
 from excavator.cli import main
-from excavator.kinematics.path import fitted_move
+from excavator.kinematics.fitting import fitted_move
 from excavator.machine.parameters import load_parameters
 
 RAW = yaml.safe_load(excavator.default_parameter_file().read_text(encoding="utf-8"))

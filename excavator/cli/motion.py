@@ -323,7 +323,7 @@ def _move_name(params: Parameters, loaded: bool = True) -> str:
 
 
 def fit_move(args: argparse.Namespace, outputs: Outputs) -> Failures:
-    from excavator.kinematics.path import fitted_move
+    from excavator.kinematics.fitting import fitted_move
     from excavator.machine.parameters import load_parameters
 
     params = load_parameters(args.params)

@@ -13,10 +13,11 @@ if TYPE_CHECKING:
 from excavator.frozen import Frozen
 
 __all__ = [
+    "AMPLITUDE",
     "BUCKET_PITCH",
+    "CENTRE",
     "MOVE_PERIOD",
     "PathSamples",
-    "fitted_move",
     "machine_move",
     "move_path",
 ]
@@ -30,7 +31,8 @@ BUCKET_PITCH = -np.pi
 """theta2 + theta3 + theta4 during the move operation (rad), eq. 39: bucket kept level."""
 
 
-_X0, _Y0, _AMPLITUDE = 2.0, 0.76, 0.40  # eq. 33, m
+CENTRE, AMPLITUDE = (2.0, 0.76), 0.40
+"""m: eq. 33's centre (x0, y0) of the figure-of-eight and its amplitude."""
 
 
 _OMEGA_Z = 2 * np.pi / 3  # eq. 33, rad/s
@@ -71,7 +73,7 @@ def move_path(t: np.ndarray, move: dict[str, Any] | None = None) -> PathSamples:
     (2, 0.76) and 0.40. A move with ``side`` true (a machine whose swing is fixed) is drawn
     in the side view: x3 as above, y3 = y0 + a cos(2 pi t / 3), z3 = 0.
     """
-    x0, y0, a = (_X0, _Y0, _AMPLITUDE) if move is None else (*move["centre"], move["amplitude"])
+    x0, y0, a = (*CENTRE, AMPLITUDE) if move is None else (*move["centre"], move["amplitude"])
     t = np.asarray(t, dtype=float)
     sz, cz = np.sin(_OMEGA_Z * t), np.cos(_OMEGA_Z * t)
     sx, cx = 2 * sz * cz, 1 - 2 * sz * sz  # omega_x = 2 omega_z: double angles
@@ -97,45 +99,3 @@ def machine_move(params: Parameters) -> dict[str, Any] | None:
             "writes one, in the side view)"
         )
     return params.move
-
-
-PAPER_ARM = 2.07 + 1.05
-"""m: the paper machine's boom and stick, l_12 + l_23 (Table 1), to which eq. 33's
-figure-of-eight is sized."""
-
-
-def fitted_move(params: Parameters, samples: int = 301) -> dict[str, Any] | None:
-    """A figure-of-eight of eq. 33's form for another machine: the paper's centre and
-    amplitude scaled by its arm (l_12 + l_23) against the paper's; where that does not fit,
-    the centre on a grid about it and the amplitude halved, until every one of ``samples``
-    over a period is within reach and the joint limits with the bucket level (eq. 39). The
-    largest amplitude wins, then the centre nearest the scaled paper's. None where nothing
-    fits. Not the paper's path: a way to run the move's form on a machine it does not fit."""
-    from excavator.kinematics.inverse import inverse_pose
-
-    scale = (params.chain["l_12"] + params.chain["l_23"]) / PAPER_ARM
-    t = np.linspace(0.0, MOVE_PERIOD, samples)
-    paper = np.array([_X0, _Y0]) * scale
-    offsets = [(0.0, 0.0)] + [
-        (dx, dy) for dx in FIT_STEPS for dy in FIT_STEPS if (dx, dy) != (0.0, 0.0)
-    ]
-    best: tuple[float, float, dict[str, Any]] | None = None
-    for dx, dy in offsets:
-        centre = paper + scale * np.array([dx, dy])
-        amplitude = _AMPLITUDE * scale
-        for _ in range(8):
-            move = {"centre": [float(c) for c in centre], "amplitude": amplitude}
-            move["side"] = params.swing_fixed
-            if np.isfinite(inverse_pose(params, move_path(t, move).p, strict=False).q).all():
-                key = (-amplitude, float(np.hypot(dx, dy)))
-                if best is None or key < best[:2]:
-                    best = (*key, move)
-                break
-            amplitude /= 2
-        if best is not None and best[0] == -_AMPLITUDE * scale:
-            break  # the full amplitude fits: nothing beats it
-    return None if best is None else best[2]
-
-
-FIT_STEPS = (-0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6)
-"""m at the paper's scale: the offsets of the centres tried about the scaled paper's."""
