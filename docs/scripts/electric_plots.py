@@ -18,10 +18,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from excavator.analysis.electric import ElectricController, electric_pieces
+from excavator.analysis.electric import ElectricController, ElectricPiece, electric_pieces
 from excavator.analysis.simulation import move_reference
 from excavator.dynamics.model import load_model
-from excavator.electric.drive import drive_of
+from excavator.electric.drive import Drive, drive_of
 from excavator.electric.power import battery_of
 from excavator.machine.catalogue import machine_file
 from excavator.machine.parameters import DUTIES, load_parameters
@@ -29,7 +29,7 @@ from excavator.machine.parameters import DUTIES, load_parameters
 PERIOD, DT = 9.0, 1e-3  # the fitted move slowed to 9 s: within every limit
 
 
-def _run() -> tuple[object, object, list]:
+def _run() -> tuple[Drive, list[ElectricPiece]]:
     params = load_parameters(machine_file("exact"))
     model, drive = load_model(params, 0.0), drive_of(params)
     steps = round(2 * PERIOD / DT)
@@ -39,11 +39,11 @@ def _run() -> tuple[object, object, list]:
     pieces = list(
         electric_pieces(model, controller, battery_of(params), reference.piece, x0, steps)
     )
-    return params, drive, pieces
+    return drive, pieces
 
 
 def main(folder: Path) -> None:
-    params, drive, pieces = _run()
+    drive, pieces = _run()
     speed = np.concatenate([p.speed for p in pieces])
     torque = np.concatenate([p.torque for p in pieces])
     soc = np.concatenate([p.soc for p in pieces])
