@@ -375,6 +375,41 @@ def _hydraulic_rows(model: ExcavatorModel, repeats: int) -> list[Row]:
     ]
 
 
+ELECTRIC_STEPS = 300
+"""Steps of the electric simulation timed (NumPy path: about 1 ms each)."""
+
+
+def _electric_rows(model: ExcavatorModel, repeats: int) -> list[Row]:
+    """The electric step (the paper's machine on eXact's motors, ``excavator compare``'s
+    sizing) against the force-driven compiled step of the same run."""
+    try:
+        from excavator.engine import build_engine, rollout
+    except ImportError:  # the [engine] extra is not installed
+        return []
+    from excavator.analysis.comparison import electric_variant
+    from excavator.analysis.electric import ElectricController, electric_pieces
+    from excavator.dynamics.model import load_model
+    from excavator.electric.drive import drive_of
+    from excavator.electric.power import battery_of
+    from excavator.machine.catalogue import machine_file
+    from excavator.machine.parameters import load_parameters
+
+    variant = electric_variant(model.params, load_parameters(machine_file("exact")))
+    plant = load_model(variant, model.payload_mass)
+    drive, battery = drive_of(variant), battery_of(variant)
+    reference = move_reference(model.params, 1e-3, ELECTRIC_STEPS, 0, 9.0)
+    x0 = np.concatenate([reference.q[0], reference.qd[0]])
+    controller = ElectricController(plant, drive)
+
+    def electric() -> None:
+        list(electric_pieces(plant, controller, battery, reference.piece, x0, ELECTRIC_STEPS))
+
+    engine, m = build_engine(model), model.payload_mass
+    forced = partial(rollout, engine, reference, x0, ELECTRIC_STEPS, m, m, 400.0, 40.0)
+    name = "electric step (NumPy path, RK4) over the force-driven compiled step"
+    return [_paired("electric", name, ELECTRIC_STEPS, electric, forced, repeats)]
+
+
 def benchmark(
     model: ExcavatorModel,
     samples: int = 2000,
@@ -388,7 +423,8 @@ def benchmark(
     """Measure the formulations over ``samples`` states of the move operation, the pipeline
     over ``pipeline_samples``, the envelope over ``grid``^3 poses, the start-up of
     ``excavator forces``, the engine (one run, a batch of ``envs`` and its compilation), the
-    hydraulic move, and the estimates of runs before they start; ``only`` one of SECTIONS.
+    hydraulic move, the electric step, and the estimates of runs before they start; ``only``
+    one of SECTIONS.
     ``progress`` wraps the stages (and their count) for a progress bar."""
     stages: dict[str, Callable[[], list[Row]]] = {
         "formulations": lambda: _formulation_rows(model, move_operation(model, samples), repeats),
@@ -399,6 +435,7 @@ def benchmark(
         "start-up": lambda: [_startup_row(repeats), _simulate_command_row(model, repeats)],
         "engine": lambda: _engine_rows(model, repeats, envs),
         "hydraulic": lambda: _hydraulic_rows(model, repeats),
+        "electric": lambda: _electric_rows(model, repeats),
         "estimate": lambda: _estimate_rows(pipeline_samples, grid),
     }
     chosen = [stage for name, stage in stages.items() if only in (None, name)]
@@ -408,7 +445,15 @@ def benchmark(
     return [row for stage in shown for row in stage()]
 
 
-SECTIONS = ("formulations", "pipeline", "start-up", "engine", "hydraulic", "estimate")
+SECTIONS = (
+    "formulations",
+    "pipeline",
+    "start-up",
+    "engine",
+    "hydraulic",
+    "electric",
+    "estimate",
+)
 """What ``excavator bench --only`` can measure alone."""
 
 
@@ -480,7 +525,8 @@ def baselines_note(rows: list[Row]) -> str:
         "Python loop of pin.rnea over the same states; envelope, pin.rneaInParallel alone on "
         "its static states; start-up, python -c 'import pinocchio'; engine, 4 pin.aba + 1 "
         "pin.rnea per step from Python, on the same states; compile, loading the cached "
-        "library; hydraulic, the force-driven move on the compiled engine; estimate, the run "
+        "library; hydraulic and electric, the force-driven move on the compiled engine; "
+        "estimate, the run "
         "it estimates. A hydraulic row's simulated seconds per wall second are 1e-3 / (per "
         "item [s]).\n"
         "Medians of the repeats; x baseline is the median of the paired ratios. "
