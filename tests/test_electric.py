@@ -297,3 +297,67 @@ def test_energy_electric_prints_a_closing_ledger(capsys):
     ledger = json.loads(capsys.readouterr().out)
     assert ledger["closure"] < 5e-3 and ledger["run"]["battery"] > 0
     assert math.isfinite(ledger["hours_per_charge"])
+
+
+def _electric_paper(tmp_path):
+    """The paper's machine on eXact's motors (``excavator compare``'s sizing), as a file."""
+    import yaml
+
+    from excavator.analysis.comparison import electric_variant
+    from excavator.machine.parameters import default_parameter_file
+
+    raw = yaml.safe_load(default_parameter_file().read_text(encoding="utf-8"))
+    exact = yaml.safe_load(machine_file("exact").read_text(encoding="utf-8"))
+    variant = electric_variant(load_parameters(), load_parameters(machine_file("exact")))
+    for name, cylinder in raw["cylinders"].items():
+        for key in ("bore", "rod"):
+            del cylinder[key]
+        cylinder["kind"] = "electric"
+        lead = float(1e3 * variant.cylinders[name]["lead"])
+        cylinder["lead"] = {"value": lead, "unit": "mm/rev", "symbol": "p", "assumption": "sized"}
+    for section in ("circuit", "hydraulics"):
+        del raw[section]
+    raw["electric"] = exact["electric"]
+    path = tmp_path / "electric_paper.yaml"
+    path.write_text(yaml.safe_dump(raw, allow_unicode=True), encoding="utf-8")
+    return path
+
+
+def test_the_engines_electric_step_is_the_numpy_paths(tmp_path):
+    from excavator.analysis.electric import engine_electric_pieces
+
+    params = load_parameters(_electric_paper(tmp_path))
+    model, drive = load_model(params, "none"), drive_of(params)
+    for period, steps in ((9.0, 1200), (3.0, 600)):  # within every limit; then at the limits
+        reference = move_reference(params, 1e-3, steps, 0, period)
+        x0 = np.concatenate([reference.q[0], reference.qd[0]])
+        controller = ElectricController(model, drive)
+        battery = battery_of(params)
+        pieces = [
+            list(engine_electric_pieces(model, controller, battery, reference.piece, x0, steps)),
+            _run(params, model, drive, reference, steps, chunk=500),
+        ]
+        compiled, numpy_path = (
+            {k: np.concatenate([getattr(p, k) for p in run]) for k in ("q", "torque", "soc")}
+            for run in pieces
+        )
+        if period == 3.0:  # at the limits the torques chatter: rounding moves them
+            assert np.abs(compiled["q"] - numpy_path["q"]).max() < 1e-6
+            continue
+        assert np.abs(compiled["q"] - numpy_path["q"]).max() < 1e-9
+        assert compiled["torque"] == pytest.approx(numpy_path["torque"], abs=1e-6)
+        assert compiled["soc"] == pytest.approx(numpy_path["soc"], abs=1e-12)
+
+
+def test_simulate_electric_steps_on_the_engine_where_it_can(tmp_path, capsys):
+    path = _electric_paper(tmp_path)
+    argv = ["simulate", "--actuation", "electric", "--params", str(path), "--duration", "0.5"]
+    assert main([*argv, "--format", "csv", "--payload", "none"]) == 0
+    header, *rows = capsys.readouterr().out.splitlines()
+    last = dict(zip(header.split(","), rows[-1].split(","), strict=True))
+    params = load_parameters(path)
+    model, drive = load_model(params, "none"), drive_of(params)
+    reference = move_reference(params, 1e-3, 500)
+    (piece,) = _run(params, model, drive, reference, 500)
+    assert float(last["q3"]) == pytest.approx(piece.q[-1, 2], abs=1e-9)
+    assert float(last["motor_torque2"]) == pytest.approx(piece.torque[-1, 1], abs=1e-6)

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -51,8 +52,8 @@ class ElectricController:
     T = F lead / (2 pi c) + J (2 pi / lead) xdd that give them, clipped to what the motors
     can do at their speed (``Drive.torque_bounds``); ``limited`` says where. Its gains are
     stiffer than the force-driven loop's (400 and 40): a screw's efficiency switches where
-    its rod reverses, so the force a held torque gives jumps within a step there, and a
-    critically damped loop at 30 rad/s keeps the tooth within a millimetre through it."""
+    its rod reverses, so the force a held torque gives jumps there, and a critically damped
+    loop at 30 rad/s rides it out."""
 
     model: ExcavatorModel
     drive: Drive
@@ -77,19 +78,26 @@ class ElectricController:
 
 
 def accelerations(
-    model: ExcavatorModel, drive: Drive, q: np.ndarray, qd: np.ndarray, torque: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    model: ExcavatorModel,
+    drive: Drive,
+    q: np.ndarray,
+    qd: np.ndarray,
+    torque: np.ndarray,
+    modes: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Joint accelerations (rad/s^2), rod forces (N) and rod accelerations (m/s^2), each
     (4,), of motor torques ``torque`` (N m) held at state (q, qd): the module docstring's
-    equation. Whether each screw drives or is driven back (its c) follows from the power it
-    passes, F v, which depends on the answer: the modes are guessed from T omega, then taken
-    from F v until they agree (a few passes at most)."""
+    equation; and the screws' modes (True where one drives) they were solved with. Whether
+    a screw drives or is driven back (its c) follows from the power it passes, F v, which
+    depends on the answer: the modes are guessed from T omega, then taken from F v,
+    MODE_PASSES passes at most, the same as the engine's; or ``modes`` given, held (a step's
+    later stages hold its first's, as they hold its torques)."""
     (jacobian,), (curvature,) = rod_state(model, q[None])
     rate = jacobian * qd
     mass, bias = mass_matrix(model, q)[0], bias_torques(model, q, qd)
     moving = slice(1, 4) if model.params.swing_fixed else slice(0, 4)
-    driving = drive.driving(torque, drive.speed(rate))
-    for _ in range(4):
+    driving = drive.driving(torque, drive.speed(rate)) if modes is None else modes
+    for _ in range(MODE_PASSES if modes is None else 1):
         c, m = drive.factor(driving), drive.reflected_mass
         lhs = mass + np.diag(c * m * jacobian**2)
         rhs = c * drive.ratio * torque * jacobian - c * m * jacobian * curvature * qd**2 - bias
@@ -101,8 +109,11 @@ def accelerations(
         if np.array_equal(agreed, driving):
             break
         driving = agreed
-    return qdd, force, rod
+    return qdd, force, rod, driving
 
+
+MODE_PASSES = 2
+"""Passes of the screws' modes: a guess from T omega, then F v's; the engine's the same."""
 
 ELECTRIC_COLUMNS = (
     "t",
@@ -170,9 +181,10 @@ def electric_pieces(
     chunk: int = 8192,
 ) -> Iterator[ElectricPiece]:
     """The plant tracking ``reference(start, stop)`` from state ``x0`` (q, qd) for ``steps``
-    steps, in pieces of ``chunk`` samples: memory does not grow with the steps."""
+    steps, in pieces of ``chunk`` samples, on the NumPy path: memory does not grow with the
+    steps."""
     step, drive = INTEGRATORS[integrator], controller.drive
-    x, soc, last = np.asarray(x0, dtype=float), 1.0, None
+    x, charge = np.asarray(x0, dtype=float), _Charge(battery)
     for start in range(0, steps + 1, chunk):
         piece = reference(start, min(start + chunk, steps + 1))
         count = len(piece.q)
@@ -183,27 +195,92 @@ def electric_pieces(
             i, states[j] = start + j, x
             torque, flag = controller.torques(x[:4], x[4:], piece.at(i * piece.dt))
             torques[j], limited[j] = torque, flag
-            qdd[j], force[j], rod[j] = accelerations(plant, drive, x[:4], x[4:], torque)
+            qdd[j], force[j], rod[j], modes = accelerations(plant, drive, x[:4], x[4:], torque)
             if i < steps:
 
-                def f(_t: float, s: np.ndarray, torque: np.ndarray = torque) -> np.ndarray:
-                    return np.concatenate(
-                        [s[4:], accelerations(plant, drive, s[:4], s[4:], torque)[0]]
-                    )
+                def f(
+                    _t: float, s: np.ndarray, torque: np.ndarray = torque, modes: Any = modes
+                ) -> np.ndarray:
+                    held = accelerations(plant, drive, s[:4], s[4:], torque, modes)[0]
+                    return np.concatenate([s[4:], held])
 
                 x = step(f, i * piece.dt, x, piece.dt)
-        q, qd = states[:, :4], states[:, 4:]
-        jacobian, _ = rod_state(plant, q)
-        speed = drive.speed(jacobian * qd)
-        power = flows(drive, battery, torques, speed)
-        chemical = power.chemical if last is None else np.concatenate([[last], power.chemical])
-        used = np.cumsum((chemical[1:] + chemical[:-1]) / 2) * piece.dt
-        soc_now = soc - np.concatenate([[0.0] if last is None else [], used]) / battery.capacity
-        soc, last = float(soc_now[-1]), float(power.chemical[-1])
-        point3 = link_poses(plant.params, q)["bucket"][1]
-        error = np.linalg.norm(point3 - link_poses(plant.params, piece.q)["bucket"][1], axis=1)
-        t = (start + np.arange(count)) * piece.dt
-        overspeed = np.abs(speed) >= drive.max_speed
-        yield ElectricPiece(
-            t, q, qd, qdd, rod, force, speed, torques, power, soc_now, limited, overspeed, error
+        yield _piece(
+            plant, drive, charge, start, piece, states, (torques, qdd, force, rod, limited)
         )
+
+
+def engine_electric_pieces(
+    plant: ExcavatorModel,
+    controller: ElectricController,
+    battery: Battery,
+    reference: Callable[[int, int], Reference],
+    x0: np.ndarray,
+    steps: int,
+    chunk: int = 8192,
+) -> Iterator[ElectricPiece]:
+    """``electric_pieces`` (RK4) on the engine (``excavator.engine.electric``, the extra
+    ``[engine]``): the same controller, plant and integrator, generated as C."""
+    from excavator.engine.electric import build_electric_engine, electric_numbers, step_chunk
+
+    engine = build_electric_engine(plant)
+    numbers, drive = electric_numbers(controller.drive), controller.drive
+    masses = (plant.payload_mass, controller.model.payload_mass)
+    gains = (controller.kp, controller.kd)
+    x, charge = np.asarray(x0, dtype=float), _Charge(battery)
+    for start in range(0, steps + 1, chunk):
+        piece = reference(start, min(start + chunk, steps + 1))
+        parts: list[tuple[np.ndarray, ...]] = []
+        for first in range(0, len(piece.q), CHUNK_STEPS):
+            after, *rest = step_chunk(engine, piece, first, x, masses, gains, numbers)
+            parts.append((np.vstack([x[None], after[:-1]]), *rest))
+            x = after[-1]
+        states, *columns = (np.concatenate(c) for c in zip(*parts, strict=True))
+        yield _piece(plant, drive, charge, start, piece, states, tuple(columns))
+
+
+CHUNK_STEPS = 250
+"""Steps per call of the engine's electric rollout (``excavator.engine.engine.CHUNK``)."""
+
+
+class _Charge:
+    """The battery's state of charge carried from piece to piece: trapezoids of the
+    chemical power between samples."""
+
+    def __init__(self, battery: Battery) -> None:
+        self.battery, self.soc = battery, 1.0
+        self.last: float | None = None
+
+    def after(self, chemical: np.ndarray, dt: float) -> np.ndarray:
+        joined = chemical if self.last is None else np.concatenate([[self.last], chemical])
+        used = np.cumsum((joined[1:] + joined[:-1]) / 2) * dt
+        drawn = used if self.last is not None else np.concatenate([[0.0], used])
+        soc = self.soc - drawn / self.battery.capacity
+        self.soc, self.last = float(soc[-1]), float(chemical[-1])
+        return soc
+
+
+def _piece(
+    plant: ExcavatorModel,
+    drive: Drive,
+    charge: _Charge,
+    start: int,
+    piece: Reference,
+    states: np.ndarray,
+    columns: tuple[np.ndarray, ...],
+) -> ElectricPiece:
+    """An ElectricPiece of the samples' ``states`` (n, 8) and, at each, the held torques,
+    qdd, rod forces, rods' accelerations, clipping flags and, from the engine, the motors'
+    speeds (``columns``)."""
+    torques, qdd, force, rod, limited, *speeds = columns
+    q, qd = states[:, :4], states[:, 4:]
+    speed = speeds[0] if speeds else drive.speed(rod_state(plant, q)[0] * qd)
+    power = flows(drive, charge.battery, torques, speed)
+    soc = charge.after(power.chemical, piece.dt)
+    point3 = link_poses(plant.params, q)["bucket"][1]
+    error = np.linalg.norm(point3 - link_poses(plant.params, piece.q)["bucket"][1], axis=1)
+    t = (start + np.arange(len(q))) * piece.dt
+    overspeed = np.abs(speed) >= drive.max_speed
+    return ElectricPiece(
+        t, q, qd, qdd, rod, force, speed, torques, power, soc, limited, overspeed, error
+    )

@@ -61,7 +61,7 @@ def _electric(model: ExcavatorModel, variant: Any, dt: float, period: float) -> 
     """The electric run of the move at ``period`` for two periods, gathered."""
     import numpy as np
 
-    from excavator.analysis.electric import ElectricController, electric_pieces
+    from excavator.analysis.electric import ElectricController, engine_electric_pieces
     from excavator.analysis.simulation import move_reference
     from excavator.dynamics.model import load_model
     from excavator.electric.drive import drive_of
@@ -75,9 +75,10 @@ def _electric(model: ExcavatorModel, variant: Any, dt: float, period: float) -> 
     x0 = np.concatenate([reference.q[0], reference.qd[0]])
     controller = ElectricController(plant, drive)
     totals = ElectricTotals(variant, drive, dt, period)
-    for piece in electric_pieces(
+    pieces = engine_electric_pieces(
         plant, controller, battery_of(variant), reference.piece, x0, steps
-    ):
+    )
+    for piece in pieces:
         totals.add(piece)
     return totals
 

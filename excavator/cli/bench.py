@@ -383,11 +383,16 @@ def _electric_rows(model: ExcavatorModel, repeats: int) -> list[Row]:
     """The electric step (the paper's machine on eXact's motors, ``excavator compare``'s
     sizing) against the force-driven compiled step of the same run."""
     try:
-        from excavator.engine import build_engine, rollout
+        from excavator.engine import CHUNK, build_engine, rollout
+        from excavator.engine.electric import build_electric_engine, electric_numbers, step_chunk
     except ImportError:  # the [engine] extra is not installed
         return []
     from excavator.analysis.comparison import electric_variant
-    from excavator.analysis.electric import ElectricController, electric_pieces
+    from excavator.analysis.electric import (
+        ElectricController,
+        electric_pieces,
+        engine_electric_pieces,
+    )
     from excavator.dynamics.model import load_model
     from excavator.electric.drive import drive_of
     from excavator.electric.power import battery_of
@@ -397,17 +402,47 @@ def _electric_rows(model: ExcavatorModel, repeats: int) -> list[Row]:
     variant = electric_variant(model.params, load_parameters(machine_file("exact")))
     plant = load_model(variant, model.payload_mass)
     drive, battery = drive_of(variant), battery_of(variant)
-    reference = move_reference(model.params, 1e-3, ELECTRIC_STEPS, 0, 9.0)
+    reference = move_reference(model.params, 1e-3, ENGINE_STEPS, 0, 9.0)
     x0 = np.concatenate([reference.q[0], reference.qd[0]])
     controller = ElectricController(plant, drive)
 
-    def electric() -> None:
+    def numpy_path() -> None:
         list(electric_pieces(plant, controller, battery, reference.piece, x0, ELECTRIC_STEPS))
 
+    electric = build_electric_engine(plant)  # compiled (once per structure) before the clock
+    numbers, gains = electric_numbers(drive), (controller.kp, controller.kd)
+
+    def compiled() -> None:
+        x = x0
+        for first in range(0, ENGINE_STEPS, CHUNK):
+            after, *_ = step_chunk(electric, reference, first, x, (0.0, 0.0), gains, numbers)
+            x = after[-1]
+
+    def simulation() -> None:
+        list(engine_electric_pieces(plant, controller, battery, reference.piece, x0, ENGINE_STEPS))
+
     engine, m = build_engine(model), model.payload_mass
-    forced = partial(rollout, engine, reference, x0, ELECTRIC_STEPS, m, m, 400.0, 40.0)
-    name = "electric step (NumPy path, RK4) over the force-driven compiled step"
-    return [_paired("electric", name, ELECTRIC_STEPS, electric, forced, repeats)]
+    forced = partial(rollout, engine, reference, x0, ENGINE_STEPS, m, m, 400.0, 40.0)
+    short = partial(rollout, engine, reference, x0, ELECTRIC_STEPS, m, m, 400.0, 40.0)
+    return [
+        _paired(
+            "electric",
+            "compiled electric step (RK4, motors, screws, rotors), dt 1 ms",
+            ENGINE_STEPS,
+            compiled,
+            forced,
+            repeats,
+        ),
+        _paired(
+            "electric",
+            "the same with its flows, state of charge and error, per step",
+            ENGINE_STEPS,
+            simulation,
+            forced,
+            repeats,
+        ),
+        _paired("electric", "the same, NumPy path", ELECTRIC_STEPS, numpy_path, short, repeats),
+    ]
 
 
 def benchmark(

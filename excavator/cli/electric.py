@@ -26,7 +26,11 @@ def _run(args: argparse.Namespace) -> tuple[ExcavatorModel, Any, Iterator[Electr
     """The plant, its drive and the simulation's pieces, from the command's options."""
     import numpy as np
 
-    from excavator.analysis.electric import ElectricController, electric_pieces
+    from excavator.analysis.electric import (
+        ElectricController,
+        electric_pieces,
+        engine_electric_pieces,
+    )
     from excavator.analysis.simulation import move_reference
     from excavator.dynamics.model import load_model
     from excavator.electric.drive import drive_of
@@ -51,10 +55,26 @@ def _run(args: argparse.Namespace) -> tuple[ExcavatorModel, Any, Iterator[Electr
     controller = ElectricController(load_model(plant.params, plant.payload_mass), drive, *gains)
     first = reference(0, 1)
     x0 = np.concatenate([first.q[0], first.qd[0]])
-    pieces = electric_pieces(
-        plant, controller, battery_of(plant.params), reference, x0, steps, args.integrator
-    )
+    battery = battery_of(plant.params)
+    if _on_engine(plant, args.integrator):
+        pieces = engine_electric_pieces(plant, controller, battery, reference, x0, steps)
+    else:
+        pieces = electric_pieces(plant, controller, battery, reference, x0, steps, args.integrator)
     return plant, drive, pieces
+
+
+def _on_engine(plant: ExcavatorModel, integrator: str) -> bool:
+    """Whether the electric step runs on the engine: the extra ``[engine]`` installed, RK4,
+    and a machine of the engine's structure (a swing cylinder, every link's full inertia);
+    else the NumPy path."""
+    params = plant.params
+    if integrator != "rk4" or params.swing_fixed or params.planar_links:
+        return False
+    try:
+        import casadi  # noqa: F401
+    except ImportError:
+        return False
+    return True
 
 
 def _period(args: argparse.Namespace) -> float:

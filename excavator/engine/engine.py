@@ -209,7 +209,8 @@ def plant_model(model: ExcavatorModel) -> PlantModel:
 def machine_numbers(model: ExcavatorModel) -> np.ndarray:
     """The MACHINE numbers of ``model``'s machine that its engine takes at runtime: each
     link's mass, centre of mass and inertia about it of the empty machine (LINK_NUMBERS),
-    then the cylinders' bores and rods and the relief pressure."""
+    then the cylinders' bores and rods and the relief pressure (NaN where a machine has none:
+    electric actuators, whose numbers are the electric engine's)."""
     chain = plant_model(model).chain
     inertia = chain.inertias
     links = np.column_stack(
@@ -220,8 +221,9 @@ def machine_numbers(model: ExcavatorModel) -> np.ndarray:
         ]
     )
     params = model.params
-    cylinders = [per_cylinder(params, key) for key in ("bore", "rod")]
-    return np.concatenate([links.ravel(), *cylinders, [params.relief_pressure]])
+    cylinders = [per_cylinder(params, key, lenient=True) for key in ("bore", "rod")]
+    relief = np.nan if params.circuit is None else params.relief_pressure
+    return np.concatenate([links.ravel(), *cylinders, [relief]])
 
 
 def numbers_symbols(name: str, values: np.ndarray, fold: bool = False) -> tuple[Any, Any]:
@@ -359,7 +361,7 @@ def structure_key(model: ExcavatorModel) -> str:
         machine.tip.world_from_input,
     ):
         digest.update(np.ascontiguousarray(array, dtype=float).tobytes())
-    numbers = ("bore", "rod", "min_length", "max_length")  # runtime, or not in the step
+    numbers = ("bore", "rod", "min_length", "max_length", "lead")  # runtime, or not in it
     cylinders = sorted(
         (c, k, v)
         for c, f in model.params.cylinders.items()
