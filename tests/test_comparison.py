@@ -46,7 +46,7 @@ def test_the_shortest_period_is_found_to_its_step(threshold):
 
 
 def test_compare_adds_up(capsys):
-    argv = ["compare", "--period", "6", "--dt", "0.002", "--format", "json"]
+    argv = ["compare", "--period", "6", "--cycle-factor", "3", "--dt", "0.002", "--format", "json"]
     assert main(argv) == 0
     result = json.loads(capsys.readouterr().out)
     e, h = result["electric"], result["hydraulic"]
@@ -57,6 +57,10 @@ def test_compare_adds_up(capsys):
     assert e["hours_per_battery"] == pytest.approx(capacity / (e["energy_J"] / 6) / 3600)
     assert h["hours_per_battery"] == pytest.approx(capacity / (h["energy_J"] / 0.9 / 6) / 3600)
     assert e["tracking_error_m"] < 0.01 and not e["at_a_limit"]
+    cycle = result["cycle"]
+    assert cycle["factor"] == 3 and cycle["duration_s"] == pytest.approx(3 * 14.5, abs=0.01)
+    assert cycle["hydraulic"]["energy_J"] > 0 and cycle["electric"]["energy_J"] > 0
+    assert not cycle["electric"]["beyond_a_limit"]
 
 
 @pytest.mark.parametrize(
@@ -66,9 +70,10 @@ def test_compare_adds_up(capsys):
         (["--motor", "exakt"], "did you mean exact?"),
         (["--machine", "exact"], "needs hydraulic cylinders"),
         (["--period", "0.1"], "must be a period from 0.3 to 3600 s"),
+        (["--cycle-factor", "0.5"], "must be a factor from 1 to 20"),
     ],
 )
 def test_bad_comparisons_are_one_line(argv, message, capsys):
-    assert main(["compare", "--period", "6", *argv]) == 2
+    assert main(["compare", "--period", "6", "--cycle-factor", "3", *argv]) == 2
     out, err = capsys.readouterr()
     assert out == "" and err.count("\n") == 1 and message in err, err

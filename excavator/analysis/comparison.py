@@ -73,17 +73,22 @@ def top_speeds(variant: Parameters) -> np.ndarray:
 
 
 def shortest_period(
-    follows: Callable[[float], bool], low: float = 3.0, high: float = 6.0, limit: float = 60.0
+    follows: Callable[[float], bool],
+    low: float = 3.0,
+    high: float = 6.0,
+    limit: float = 60.0,
+    step: float = PERIOD_STEP,
 ) -> float:
     """The shortest period (s) at which ``follows(period)`` holds, by doubling ``high`` until
-    it does and bisecting to PERIOD_STEP; ``low`` itself if it holds there."""
+    it does and bisecting to ``step``; ``low`` itself if it holds there. (Of any measure of
+    slowness: the cycle's is a factor on its durations.)"""
     if follows(low):
         return low
     while not follows(high):
         low, high = high, 2 * high
         if high > limit:
-            raise ValueError(f"no period up to {limit:g} s is followed")
-    while high - low > PERIOD_STEP:
+            raise ValueError(f"nothing up to {limit:g} is followed")
+    while high - low > step:
         middle = (low + high) / 2
         low, high = (low, middle) if follows(middle) else (middle, high)
     return high

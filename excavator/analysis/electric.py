@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from excavator.analysis.operation import Operation
 from excavator.analysis.simulation import INTEGRATORS, Reference
 from excavator.dynamics.algorithms import bias_torques, inverse_dynamics, mass_matrix
 from excavator.dynamics.model import ExcavatorModel
@@ -31,7 +32,16 @@ from excavator.frozen import Frozen
 from excavator.hydraulics.cylinders import cylinder_lengths
 from excavator.kinematics.frames import link_poses
 
-__all__ = ["ELECTRIC_COLUMNS", "ElectricPiece", "electric_pieces", "rod_state"]
+__all__ = [
+    "ELECTRIC_COLUMNS",
+    "ElectricController",
+    "ElectricPiece",
+    "accelerations",
+    "electric_duty",
+    "electric_pieces",
+    "engine_electric_pieces",
+    "rod_state",
+]
 
 _STEP = 1e-6
 """rad: the central difference of dl/dq (its error about 1e-12 of J')."""
@@ -284,3 +294,32 @@ def _piece(
     return ElectricPiece(
         t, q, qd, qdd, rod, force, speed, torques, power, soc, limited, overspeed, error
     )
+
+
+@dataclass(frozen=True, repr=False)
+class ElectricDuty(Frozen):
+    """An operation followed exactly on electric actuators: the motors' ``torque`` and
+    ``speed`` (N m, rad/s; (N, 4)), the power ``flows`` (``excavator.electric.power``) and
+    ``beyond``, where a torque passes what the motor can give at its speed (N, 4)."""
+
+    torque: np.ndarray
+    speed: np.ndarray
+    flows: Flows
+    beyond: np.ndarray
+
+
+def electric_duty(
+    model: ExcavatorModel, drive: Drive, battery: Battery, op: Operation
+) -> ElectricDuty:
+    """The inverse of the simulation: the motor torques that give ``op``'s rod forces
+    (eq. 19) at its rod speeds through the screws, T_s = F lead / (2 pi c(F v)), and
+    accelerate the rotors, + J (2 pi / lead) xdd, xdd = J qdd + J' qd^2; what the battery
+    gives for them. Ideal tracking: what an operation costs, not whether a controller
+    follows it."""
+    jacobian, curvature = rod_state(model, op.q)
+    rod = jacobian * op.qdd + curvature * op.qd**2
+    speed = drive.speed(op.rate)
+    torque = drive.shaft_torque(op.force, op.rate) + drive.rotor_inertia * drive.ratio * rod
+    low, high = drive.torque_bounds(speed)
+    beyond = (torque < low - 1e-9) | (torque > high + 1e-9)
+    return ElectricDuty(torque, speed, flows(drive, battery, torque, speed), beyond)

@@ -38,6 +38,13 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
         help="the move's period (default: the shortest the circuit follows, by bisection)",
     )
     parser.add_argument(
+        "--cycle-factor",
+        metavar="F",
+        type=options.number(lambda x: 1 <= x <= 20, "a factor from 1 to 20"),
+        help="the dig-and-dump cycle's durations times F (default: the least the circuit "
+        "follows, by bisection)",
+    )
+    parser.add_argument(
         "--dt", metavar="S", type=options.step, default=1e-3, help="control step (default: 0.001)"
     )
     options.formats(parser, "table", "json")
@@ -83,6 +90,79 @@ def _electric(model: ExcavatorModel, variant: Any, dt: float, period: float) -> 
     return totals
 
 
+CYCLE_SOIL = "sandy-loam"
+"""The soil of the compared dig-and-dump cycle (``excavator cycle``'s default)."""
+
+
+def _cycle_run(model: ExcavatorModel, dt: float, factor: float) -> tuple[Any, Any, float]:
+    """The dig-and-dump cycle with its durations times ``factor``, its hydraulic run, and
+    point 3's largest error (m) during the cycle after its first second."""
+    import dataclasses
+
+    import numpy as np
+
+    from excavator.analysis.cycle import CycleSpec, dig_cycle, hydraulic_cycle
+    from excavator.machine.soils import load_soils
+
+    spec, dt = CycleSpec(), min(dt, 1e-3)
+    durations = tuple(round(d * factor / dt) * dt for d in spec.durations)  # whole steps
+    cycle = dig_cycle(
+        model, load_soils()[CYCLE_SOIL], dataclasses.replace(spec, durations=durations), dt
+    )
+    run = hydraulic_cycle(model, cycle)
+    t = run.sim.column("t")
+    during = (t >= 1.0) & (t <= cycle.t[-1])
+    return cycle, run, float(np.max(run.sim.column("error")[during]))
+
+
+def _cycle(model: ExcavatorModel, variant: Any, args: argparse.Namespace) -> dict[str, Any]:
+    """The dig-and-dump cycle on both: the hydraulic one simulated, slowed to the least
+    factor its circuit follows; the electric one the same motion followed exactly
+    (``electric_duty``)."""
+    import numpy as np
+
+    from excavator.analysis.comparison import FOLLOWS, shortest_period
+    from excavator.analysis.cycle import PHASES
+    from excavator.analysis.electric import electric_duty
+    from excavator.dynamics.model import load_model
+    from excavator.electric.drive import drive_of
+    from excavator.electric.power import battery_of
+    from excavator.hydraulics.circuit import circuit_of
+    from excavator.hydraulics.cylinders import CYLINDERS
+
+    factor = args.cycle_factor
+    if factor is None:
+        factor = shortest_period(
+            lambda f: _cycle_run(model, args.dt, f)[2] <= FOLLOWS, 1.0, 1.5, 20.0, 0.05
+        )
+        say(
+            f"compare: the circuit follows the dig-and-dump cycle at {factor:.2f} times its "
+            "durations"
+        )
+    cycle, run, error = _cycle_run(model, args.dt, factor)
+    efficiency = circuit_of(model.params).pump_efficiency
+    t = run.sim.column("t")
+    during = t <= cycle.t[-1]
+    shaft = run.sim.column("pump_pressure") * run.sim.column("pump_flow") / efficiency
+    plant = load_model(variant, 0.0)
+    duty = electric_duty(plant, drive_of(variant), battery_of(variant), cycle.operation)
+    chemical = duty.flows.chemical
+    return {
+        "factor": factor,
+        "duration_s": float(cycle.t[-1]),
+        "hydraulic": {
+            "energy_J": sum(run.shaft[p] for p in PHASES),
+            "peak_power_W": float(shaft[during].max()),
+            "tracking_error_m": error,
+        },
+        "electric": {
+            "energy_J": float(np.sum((chemical[1:] + chemical[:-1]) / 2 * np.diff(cycle.t))),
+            "peak_power_W": float(chemical.max()),
+            "beyond_a_limit": [c for k, c in enumerate(CYLINDERS) if duty.beyond[:, k].any()],
+        },
+    }
+
+
 def compare(args: argparse.Namespace, outputs: Outputs) -> Failures:
     from excavator.analysis.actuation import cycle_ledgers
     from excavator.analysis.comparison import FOLLOWS, electric_variant, shortest_period, top_speeds
@@ -106,6 +186,7 @@ def compare(args: argparse.Namespace, outputs: Outputs) -> Failures:
     peak = float(shaft_power[second].max())
     totals = _electric(model, variant, args.dt, period)
     result = _result(model, variant, period, (error, peak), hydraulic, totals, top_speeds(variant))
+    result["cycle"] = _cycle(model, variant, args)
     return write_text(
         outputs, args, _text(result) if args.format == "table" else json.dumps(result, indent=1)
     )
@@ -224,6 +305,39 @@ def _text(r: dict[str, Any]) -> str:
         + ". The hydraulic hours assume a "
         f"pump driven from the battery at {h['pump_drive_efficiency']:.0%} (an assumption).",
     ]
+    return "\n".join(lines) + "\n" + _cycle_text(r)
+
+
+def _cycle_text(r: dict[str, Any]) -> str:
+    c, capacity = r["cycle"], r["battery_kWh"] * 3.6e6
+    h, e = c["hydraulic"], c["electric"]
+
+    def hours(energy: float, efficiency: float = 1.0) -> float:
+        return (
+            float("inf")
+            if energy <= 0
+            else capacity / (energy / efficiency / c["duration_s"]) / 3600
+        )
+
+    lines = [
+        "",
+        f"The dig-and-dump cycle in {CYCLE_SOIL} (excavator cycle's), its durations times "
+        f"{c['factor']:.2f}: {c['duration_s']:.2f} s; the electric machine follows it exactly",
+        "",
+        _row("", "hydraulic", "electric"),
+        _row("energy per cycle [J]", h["energy_J"], e["energy_J"], ".1f"),
+        _row("peak power [kW]", h["peak_power_W"] / 1e3, e["peak_power_W"] / 1e3, ".2f"),
+        _row(
+            f"hours per {r['battery_kWh']:g} kWh",
+            hours(h["energy_J"], PUMP_DRIVE),
+            hours(e["energy_J"]),
+            ".1f",
+        ),
+        "",
+        f"Point 3 off its path in the hydraulic cycle: {1e3 * h['tracking_error_m']:.2f} mm at "
+        f"most after 1 s. Electric actuators beyond a limit: "
+        f"{', '.join(e['beyond_a_limit']) or 'none'}.",
+    ]
     return "\n".join(lines) + "\n"
 
 
@@ -233,7 +347,7 @@ COMPARE = Command(
     _arguments,
     compare,
     (
-        "excavator compare --period 6 --dt 0.002",
+        "excavator compare --period 6 --cycle-factor 3 --dt 0.002",
         "excavator compare --format json",
     ),
     machine=True,
