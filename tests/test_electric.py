@@ -361,3 +361,38 @@ def test_simulate_electric_steps_on_the_engine_where_it_can(tmp_path, capsys):
     (piece,) = _run(params, model, drive, reference, 500)
     assert float(last["q3"]) == pytest.approx(piece.q[-1, 2], abs=1e-9)
     assert float(last["motor_torque2"]) == pytest.approx(piece.torque[-1, 1], abs=1e-6)
+
+
+@pytest.mark.slow  # about a minute: an hour of cycles at 1 ms on the engine
+def test_an_hour_of_cycles_streams_in_bounded_memory(tmp_path):
+    """3.6 million steps of 1 ms, the ledger per cycle: the process's peak memory is that of
+    a run a hundred times shorter, give or take the pieces it streams."""
+    import json
+    import subprocess
+    import sys
+
+    path = _electric_paper(tmp_path)
+
+    child = (
+        "import resource, sys\n"
+        "from excavator.cli import main\n"
+        "status = main(sys.argv[1:])\n"
+        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, file=sys.stderr)\n"
+        "sys.exit(status)\n"
+    )
+
+    def run(seconds: float) -> tuple[dict, float]:
+        """The ledger of ``seconds`` of the move, and the process's peak memory (MB)."""
+        argv = ["energy", "--actuation", "electric", "--params", str(path), "--period", "9"]
+        argv += ["--duration", str(seconds), "--format", "json", "--payload", "none"]
+        done = subprocess.run(
+            [sys.executable, "-c", child, *argv], capture_output=True, text=True, check=True
+        )
+        return json.loads(done.stdout), int(done.stderr.split()[-1]) / 1024
+
+    _, small = run(36.0)
+    hour, large = run(3600.0)
+    assert len(hour["cycles"]) == 400 and hour["closure"] < 5e-3
+    assert large < small + 100, (small, large)  # MB: no growth with the steps
+    per_cycle = [c["battery"] for c in hour["cycles"][1:]]
+    assert max(per_cycle) - min(per_cycle) < 1e-3 * abs(np.mean(per_cycle))  # settled
