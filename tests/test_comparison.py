@@ -61,6 +61,9 @@ def test_compare_adds_up(capsys):
     assert cycle["factor"] == 3 and cycle["duration_s"] == pytest.approx(3 * 14.5, abs=0.01)
     assert cycle["hydraulic"]["energy_J"] > 0 and cycle["electric"]["energy_J"] > 0
     assert not cycle["electric"]["beyond_a_limit"]
+    for side in ("hydraulic", "electric"):
+        book = cycle[side]
+        assert sum(book["lines_J"].values()) == pytest.approx(book["energy_J"], rel=5e-3), side
 
 
 @pytest.mark.parametrize(

@@ -299,13 +299,15 @@ def _piece(
 @dataclass(frozen=True, repr=False)
 class ElectricDuty(Frozen):
     """An operation followed exactly on electric actuators: the motors' ``torque`` and
-    ``speed`` (N m, rad/s; (N, 4)), the power ``flows`` (``excavator.electric.power``) and
-    ``beyond``, where a torque passes what the motor can give at its speed (N, 4)."""
+    ``speed`` (N m, rad/s; (N, 4)), the power ``flows`` (``excavator.electric.power``),
+    ``beyond``, where a torque passes what the motor can give at its speed (N, 4), and the
+    whole as an ElectricPiece (``piece``) for a ledger (``excavator.io.electric``)."""
 
     torque: np.ndarray
     speed: np.ndarray
     flows: Flows
     beyond: np.ndarray
+    piece: ElectricPiece
 
 
 def electric_duty(
@@ -322,4 +324,22 @@ def electric_duty(
     torque = drive.shaft_torque(op.force, op.rate) + drive.rotor_inertia * drive.ratio * rod
     low, high = drive.torque_bounds(speed)
     beyond = (torque < low - 1e-9) | (torque > high + 1e-9)
-    return ElectricDuty(torque, speed, flows(drive, battery, torque, speed), beyond)
+    power = flows(drive, battery, torque, speed)
+    soc = _Charge(battery).after(power.chemical, float(op.t[1] - op.t[0]))
+    overspeed = np.abs(speed) >= drive.max_speed
+    piece = ElectricPiece(
+        op.t,
+        op.q,
+        op.qd,
+        op.qdd,
+        rod,
+        op.force,
+        speed,
+        torque,
+        power,
+        soc,
+        beyond,
+        overspeed,
+        np.zeros(len(op.t)),
+    )
+    return ElectricDuty(torque, speed, power, beyond, piece)

@@ -121,6 +121,7 @@ def _cycle(model: ExcavatorModel, variant: Any, args: argparse.Namespace) -> dic
     (``electric_duty``)."""
     import numpy as np
 
+    from excavator.analysis.actuation import ledger
     from excavator.analysis.comparison import FOLLOWS, shortest_period
     from excavator.analysis.cycle import PHASES
     from excavator.analysis.electric import electric_duty
@@ -129,6 +130,7 @@ def _cycle(model: ExcavatorModel, variant: Any, args: argparse.Namespace) -> dic
     from excavator.electric.power import battery_of
     from excavator.hydraulics.circuit import circuit_of
     from excavator.hydraulics.cylinders import CYLINDERS
+    from excavator.io.electric import ElectricTotals
 
     factor = args.cycle_factor
     if factor is None:
@@ -144,19 +146,24 @@ def _cycle(model: ExcavatorModel, variant: Any, args: argparse.Namespace) -> dic
     t = run.sim.column("t")
     during = t <= cycle.t[-1]
     shaft = run.sim.column("pump_pressure") * run.sim.column("pump_flow") / efficiency
-    plant = load_model(variant, 0.0)
-    duty = electric_duty(plant, drive_of(variant), battery_of(variant), cycle.operation)
+    plant, drive = load_model(variant, 0.0), drive_of(variant)
+    duty = electric_duty(plant, drive, battery_of(variant), cycle.operation)
     chemical = duty.flows.chemical
+    book = ElectricTotals(variant, drive, float(cycle.t[1] - cycle.t[0]), float("inf"))
+    book.add(duty.piece)
+    hydraulic = ledger(run.sim, efficiency, 0, len(cycle.t) - 1)
     return {
         "factor": factor,
         "duration_s": float(cycle.t[-1]),
         "hydraulic": {
             "energy_J": sum(run.shaft[p] for p in PHASES),
+            "lines_J": _grouped(hydraulic.lines),
             "peak_power_W": float(shaft[during].max()),
             "tracking_error_m": error,
         },
         "electric": {
             "energy_J": float(np.sum((chemical[1:] + chemical[:-1]) / 2 * np.diff(cycle.t))),
+            "lines_J": {k: v for k, v in book.whole().items() if k != "battery"},
             "peak_power_W": float(chemical.max()),
             "beyond_a_limit": [c for k, c in enumerate(CYLINDERS) if duty.beyond[:, k].any()],
         },
@@ -214,10 +221,7 @@ def _result(
     def hours(energy: float) -> float:
         return float("inf") if energy <= 0 else capacity / (energy / period) / 3600
 
-    groups: dict[str, float] = {}
-    for line, value in hydraulic.lines.items():
-        key = line.split(",")[0]
-        groups[key] = groups.get(key, 0.0) + value
+    groups = _grouped(hydraulic.lines)
     return {
         "machine": model.params.path.name,
         "period_s": period,
@@ -251,6 +255,16 @@ def _result(
         },
         "battery_kWh": capacity / 3.6e6,
     }
+
+
+def _grouped(lines: dict[str, float]) -> dict[str, float]:
+    """A hydraulic ledger's lines summed over the cylinders ("throttling, meter-in, boom" and
+    the like into "throttling")."""
+    groups: dict[str, float] = {}
+    for line, value in lines.items():
+        key = line.split(",")[0]
+        groups[key] = groups.get(key, 0.0) + value
+    return groups
 
 
 def _heat(totals: Any) -> dict[str, str]:
@@ -333,6 +347,11 @@ def _cycle_text(r: dict[str, Any]) -> str:
             hours(e["energy_J"]),
             ".1f",
         ),
+        "",
+        "Where the hydraulic cycle's energy went [J]:",
+        *(f"  {k:<32}{v:>12.1f}" for k, v in h["lines_J"].items()),
+        "Where the electric cycle's energy went [J]:",
+        *(f"  {k:<32}{v:>12.1f}" for k, v in e["lines_J"].items()),
         "",
         f"Point 3 off its path in the hydraulic cycle: {1e3 * h['tracking_error_m']:.2f} mm at "
         f"most after 1 s. Electric actuators beyond a limit: "
