@@ -352,7 +352,7 @@ def test_the_engines_electric_step_is_the_numpy_paths(tmp_path):
 def test_simulate_electric_steps_on_the_engine_where_it_can(tmp_path, capsys):
     path = _electric_paper(tmp_path)
     argv = ["simulate", "--actuation", "electric", "--params", str(path), "--duration", "0.5"]
-    assert main([*argv, "--format", "csv", "--payload", "none"]) == 0
+    assert main([*argv, "--format", "csv", "--payload", "none", "--perturb", "0"]) == 0
     header, *rows = capsys.readouterr().out.splitlines()
     last = dict(zip(header.split(","), rows[-1].split(","), strict=True))
     params = load_parameters(path)
@@ -396,3 +396,11 @@ def test_an_hour_of_cycles_streams_in_bounded_memory(tmp_path):
     assert large < small + 100, (small, large)  # MB: no growth with the steps
     per_cycle = [c["battery"] for c in hour["cycles"][1:]]
     assert max(per_cycle) - min(per_cycle) < 1e-3 * abs(np.mean(per_cycle))  # settled
+
+
+def test_simulate_electric_starts_off_its_path_and_comes_back(capsys):
+    argv = ["simulate", "--actuation", "electric", "--machine", "exact", "--period", "9"]
+    assert main([*argv, "--duration", "1.5", "--format", "csv", "--perturb", "2"]) == 0
+    header, *rows = capsys.readouterr().out.splitlines()
+    error = [float(r.split(",")[header.split(",").index("error")]) for r in rows]
+    assert error[0] > 0.02 and error[-1] < 1e-3  # 2 deg off at the start, back within 1 mm

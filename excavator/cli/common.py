@@ -23,6 +23,7 @@ if TYPE_CHECKING:
     from excavator.dynamics.model import ExcavatorModel
     from excavator.io.layout import Layout
     from excavator.io.output import Outputs
+    from excavator.machine.parameters import Parameters
 
 
 def payload_of(args: argparse.Namespace) -> str | float:
@@ -144,3 +145,20 @@ def joint_reference(model: ExcavatorModel, path: Path, dt: float = 1e-3) -> Refe
         raise ExcavatorError(f"{path}: needs joint angles q1..q4 sampled every {dt * 1e3:g} ms")
     op = trajectory_operation(model, trajectory)
     return Reference(1e-3, op.q, op.qd, op.qdd)
+
+
+def moving_joints(params: Parameters) -> Any:
+    """1 for each joint that moves, 0 for a fixed swing's (FIXED_SWING): what --perturb
+    offsets."""
+    import numpy as np
+
+    return np.array([0.0 if params.swing_fixed else 1.0, 1.0, 1.0, 1.0])
+
+
+def controller_payload(args: argparse.Namespace, plant: ExcavatorModel) -> float:
+    """The payload (kg) the controller's model assumes: --controller-payload, else the plant's."""
+    if args.controller_payload is None:
+        return plant.payload_mass
+    from excavator.machine.payload import resolve_payload
+
+    return resolve_payload(plant.params, args.controller_payload, args.soil_density)

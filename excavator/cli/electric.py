@@ -9,7 +9,14 @@ import time
 from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
-from excavator.cli.common import joint_reference, machine_model, table_layout, write_text
+from excavator.cli.common import (
+    controller_payload,
+    joint_reference,
+    machine_model,
+    moving_joints,
+    table_layout,
+    write_text,
+)
 from excavator.cli.registry import Failures
 
 if TYPE_CHECKING:
@@ -52,9 +59,12 @@ def _run(args: argparse.Namespace) -> tuple[ExcavatorModel, Any, Iterator[Electr
             return move_reference(plant.params, args.dt, stop - 1, start, args.period)
 
     gains = getattr(args, "gains", None) or (900.0, 60.0)
-    controller = ElectricController(load_model(plant.params, plant.payload_mass), drive, *gains)
+    known = hasattr(args, "controller_payload")  # simulate's; energy's controller knows
+    payload = controller_payload(args, plant) if known else plant.payload_mass
+    controller = ElectricController(load_model(plant.params, payload), drive, *gains)
     first = reference(0, 1)
-    x0 = np.concatenate([first.q[0], first.qd[0]])
+    offset = np.radians(getattr(args, "perturb", 0.0)) * moving_joints(plant.params)
+    x0 = np.concatenate([first.q[0] + offset, first.qd[0]])
     battery = battery_of(plant.params)
     if _on_engine(plant, args.integrator):
         pieces = engine_electric_pieces(plant, controller, battery, reference, x0, steps)
@@ -84,9 +94,13 @@ def _period(args: argparse.Namespace) -> float:
 
 def _what(args: argparse.Namespace, plant: ExcavatorModel) -> str:
     loop = "the move" if args.trajectory is None else args.trajectory.name
+    if args.trajectory is None and args.period != 3.0:
+        loop += f" in {args.period:g} s"
+    off = getattr(args, "perturb", 0.0)
+    start = f", start {off:g} deg off" if off else ""
     return (
         f"Electric actuation tracking {loop}: payload {plant.payload_mass:.2f} kg, dt "
-        f"{args.dt:g} s, {plant.params.path.name}"
+        f"{args.dt:g} s{start}, {plant.params.path.name}"
     )
 
 

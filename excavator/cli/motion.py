@@ -10,9 +10,11 @@ from typing import TYPE_CHECKING, Any
 
 from excavator.cli import options
 from excavator.cli.common import (
+    controller_payload,
     hydraulic_run,
     joint_reference,
     machine_model,
+    moving_joints,
     need_engine,
     stability_columns,
     table_layout,
@@ -110,7 +112,7 @@ def _simulate_batch(args: argparse.Namespace, outputs: Outputs, steps: int) -> F
     from excavator.engine import build_engine, simulate_batch
 
     plant = machine_model(args)
-    controller = float(_model_payload(args, plant))
+    controller = float(controller_payload(args, plant))
     reference = move_reference(plant.params, args.dt, steps)
     rng = np.random.default_rng(args.perturb_seed)
     offsets = np.radians(rng.normal(0.0, abs(args.perturb), (args.batch, 4)))
@@ -154,14 +156,6 @@ def _simulate_batch(args: argparse.Namespace, outputs: Outputs, steps: int) -> F
     return write_text(outputs, args, batch_report(summary, title, args.format))
 
 
-def _moving(params: Parameters) -> Any:
-    """1 for each joint that moves, 0 for a fixed swing's (FIXED_SWING): what --perturb
-    offsets."""
-    import numpy as np
-
-    return np.array([0.0 if params.swing_fixed else 1.0, 1.0, 1.0, 1.0])
-
-
 def _stepper(params: Parameters) -> Any:
     """What steps ``simulate``: the compiled engine where the extra ``[engine]`` is
     installed (uncompiled, with one line on stderr, where no C compiler is found), else the
@@ -176,15 +170,6 @@ def _stepper(params: Parameters) -> Any:
     except ImportError:
         return simulate_pieces
     return engine_pieces
-
-
-def _model_payload(args: argparse.Namespace, plant: ExcavatorModel) -> float:
-    """The payload (kg) the controller's model assumes: --controller-payload, else the plant's."""
-    if args.controller_payload is None:
-        return plant.payload_mass
-    from excavator.machine.payload import resolve_payload
-
-    return resolve_payload(plant.params, args.controller_payload, args.soil_density)
 
 
 def _reference(params: Parameters, dt: float, period: float, start: int, stop: int) -> Reference:
@@ -517,7 +502,9 @@ def simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
     if args.html is not None:
         require(steps * BYTES_PER_STEP, f"a playback page of {steps} steps")
     plant = machine_model(args)
-    controller = ComputedTorque(load_model(plant.params, _model_payload(args, plant)), *args.gains)
+    controller = ComputedTorque(
+        load_model(plant.params, controller_payload(args, plant)), *args.gains
+    )
     out = outputs.open(args.output)
     html = None if args.html is None else outputs.open(args.html)
     reference = partial(_reference, plant.params, args.dt, args.period)
@@ -526,7 +513,7 @@ def simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
         plant,
         controller,
         reference,
-        start.q[0] + np.radians(args.perturb) * _moving(plant.params),
+        start.q[0] + np.radians(args.perturb) * moving_joints(plant.params),
         start.qd[0],
         steps,
         args.integrator,
