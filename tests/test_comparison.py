@@ -60,10 +60,15 @@ def test_compare_adds_up(capsys):
     cycle = result["cycle"]
     assert cycle["factor"] == 3 and cycle["duration_s"] == pytest.approx(3 * 14.5, abs=0.01)
     assert cycle["hydraulic"]["energy_J"] > 0 and cycle["electric"]["energy_J"] > 0
-    assert not cycle["electric"]["beyond_a_limit"]
+    assert cycle["electric"]["tracking_error_m"] < 0.01 and not cycle["electric"]["at_a_limit"]
     for side in ("hydraulic", "electric"):
         book = cycle[side]
         assert sum(book["lines_J"].values()) == pytest.approx(book["energy_J"], rel=5e-3), side
+    work = [
+        cycle[side]["lines_J"]["work on the arm" if side == "hydraulic" else "arm"]
+        for side in ("hydraulic", "electric")
+    ]
+    assert work[1] == pytest.approx(work[0], rel=0.02)  # one motion, two machines: one work
 
 
 @pytest.mark.parametrize(

@@ -404,3 +404,29 @@ def test_simulate_electric_starts_off_its_path_and_comes_back(capsys):
     header, *rows = capsys.readouterr().out.splitlines()
     error = [float(r.split(",")[header.split(",").index("error")]) for r in rows]
     assert error[0] > 0.02 and error[-1] < 1e-3  # 2 deg off at the start, back within 1 mm
+
+
+def test_cycle_on_electric_actuators(tmp_path, capsys):
+    path = str(_electric_paper(tmp_path))
+    assert main(["cycle", "--actuation", "electric", "--params", path]) == 0
+    out = capsys.readouterr().out
+    assert "On electric actuators" in out and "battery energy [kJ]" in out
+    assert "nan" not in out and "peak pressures swing —" in out  # no pressures: no cylinders
+    rows = [line.split() for line in out.splitlines() if line.split()[:1] == ["drag"]]
+    assert rows and float(rows[-1][1]) > 0  # the cut draws from the battery
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--format", "csv"], "--actuation electric prints a table"),
+        (["--plot", "x.png"], "--plot draws pressures"),
+    ],
+)
+def test_bad_electric_cycles_are_one_line(tmp_path, capsys, argv, message):
+    path = str(_electric_paper(tmp_path))
+    assert main(["cycle", "--actuation", "electric", "--params", path, *argv]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1 and message in err, err
+    assert main(["cycle", "--actuation", "electric"]) == 2  # the paper's: hydraulic
+    assert "needs the electric section" in capsys.readouterr().err

@@ -56,8 +56,10 @@ __all__ = [
     "SETTLED",
     "Cycle",
     "CycleSpec",
+    "ElectricCycle",
     "HydraulicCycle",
     "dig_cycle",
+    "electric_cycle",
     "hydraulic_cycle",
 ]
 
@@ -328,13 +330,37 @@ def hydraulic_cycle(
     ideal cycle's against time; ``settle`` s more hold the cycle's end. The house's slew drive
     is not in the hydraulic model: the slew's loads on the arm are left out."""
     from excavator.analysis.actuation import hydraulic_simulation, ledger
+
+    reference, tip, payload = _held(cycle, settle, "a hydraulic cycle")
+    steps, dt = len(reference.q) - 1, reference.dt
+    sim = hydraulic_simulation(
+        model,
+        dt,
+        steps * dt,
+        feedback,
+        None,
+        compiled,
+        tip[:steps],
+        reference,
+        payload[:steps],
+        soil=True,
+    )
+    error = sim.column("error")
+    efficiency = model.params.hydraulics["pump"]["efficiency"] if model.params.hydraulics else 1
+    shaft = {
+        name: ledger(sim, efficiency, a, b).shaft for name, (a, b) in _phases(cycle, len(error))
+    }
+    return HydraulicCycle(sim, _settled(cycle, error, dt), shaft)
+
+
+def _held(cycle: Cycle, settle: float, what: str) -> tuple[Any, np.ndarray, np.ndarray]:
+    """The cycle's joints as a Reference, its end held ``settle`` s more, and the force on
+    the teeth (N, 3) and the payload (kg) at each of its samples (none while it holds)."""
     from excavator.analysis.simulation import Reference
 
     dt = float(cycle.t[1] - cycle.t[0])
     if not np.allclose(np.diff(cycle.t), dt, rtol=1e-9, atol=1e-12):
-        raise ExcavatorError(
-            "a hydraulic cycle needs evenly spaced samples: durations in steps of dt"
-        )
+        raise ExcavatorError(f"{what} needs evenly spaced samples: durations in steps of dt")
     extra = round(settle / dt)
     hold = np.repeat(cycle.q[-1:], extra, axis=0)
     still = np.zeros_like(hold)
@@ -344,23 +370,60 @@ def hydraulic_cycle(
         np.vstack([cycle.qd, still]),
         np.vstack([cycle.qdd, still]),
     )
-    steps = len(reference.q) - 1
-    tip = np.vstack([cycle.tip_force, np.zeros((extra, 3))])[:steps]
-    payload = np.concatenate([cycle.payload, np.zeros(extra)])[:steps]
-    sim = hydraulic_simulation(
-        model, dt, steps * dt, feedback, None, compiled, tip, reference, payload, soil=True
-    )
-    error = sim.column("error")
+    tip = np.vstack([cycle.tip_force, np.zeros((extra, 3))])
+    return reference, tip, np.concatenate([cycle.payload, np.zeros(extra)])
+
+
+def _settled(cycle: Cycle, error: np.ndarray, dt: float) -> float:
+    """When point 3 is within SETTLED of the cycle's end for good (s), or nan."""
     end = len(cycle.t) - 1
     late = np.nonzero(error[end:] > SETTLED)[0]
     settled = end + (late[-1] + 1 if len(late) else 0)
-    time = float(settled * dt) if settled < len(error) else float("nan")
-    efficiency = model.params.hydraulics["pump"]["efficiency"] if model.params.hydraulics else 1
+    return float(settled * dt) if settled < len(error) else float("nan")
+
+
+def _phases(cycle: Cycle, samples: int) -> list[tuple[str, tuple[int, int]]]:
+    """Each phase's first and last sample, and the settling after the cycle's end."""
+    end = len(cycle.t) - 1
     starts = [int(np.argmax(cycle.phase == j)) for j in range(len(PHASES))]
-    bounds = zip(starts, [*starts[1:], end], strict=True)
-    shaft = {
-        name: ledger(sim, efficiency, a, b).shaft
-        for name, (a, b) in zip(PHASES, bounds, strict=True)
-    }
-    shaft["settle"] = ledger(sim, efficiency, end, len(error) - 1).shaft
-    return HydraulicCycle(sim, time, shaft)
+    bounds = list(zip(starts, [*starts[1:], end], strict=True))
+    return [*zip(PHASES, bounds, strict=True), ("settle", (end, samples - 1))]
+
+
+@dataclass(frozen=True, repr=False)
+class ElectricCycle(Frozen):
+    """A cycle on electric actuators: the simulation's ``pieces``
+    (``excavator.analysis.electric.ElectricPiece``), the ``time`` (s) at which point 3
+    settles within SETTLED of the cycle's end (nan if it does not), and the energy drawn
+    from the battery in each phase (J), by name, the settling after the end as "settle"."""
+
+    pieces: Any = field(repr=False)
+    time: float
+    battery: dict[str, float]
+
+
+def electric_cycle(model: ExcavatorModel, cycle: Cycle, settle: float = 3.0) -> ElectricCycle:
+    """``cycle`` tracked on the machine's electric actuators, on the engine
+    (``excavator.analysis.electric``): the controller follows its joints, with the payload
+    and the soil's force at the teeth of the ideal cycle against time (fed forward as
+    well); ``settle`` s more hold its end. As on the hydraulics, the house's slew drive is
+    not in the model."""
+    from excavator.analysis.electric import ElectricController, engine_electric_pieces
+    from excavator.electric.drive import drive_of
+    from excavator.electric.power import battery_of
+
+    reference, tip, payload = _held(cycle, settle, "an electric cycle")
+    steps, dt = len(reference.q) - 1, reference.dt
+    controller = ElectricController(model, drive_of(model.params, "an electric cycle"))
+    x0 = np.concatenate([reference.q[0], reference.qd[0]])
+    battery = battery_of(model.params)
+    pieces = list(
+        engine_electric_pieces(
+            model, controller, battery, reference.piece, x0, steps, loads=(tip, payload)
+        )
+    )
+    error = np.concatenate([p.error for p in pieces])
+    chemical = np.concatenate([p.flows.chemical for p in pieces])
+    drawn = np.concatenate([[0.0], np.cumsum((chemical[1:] + chemical[:-1]) / 2 * dt)])
+    energy = {name: float(drawn[b] - drawn[a]) for name, (a, b) in _phases(cycle, len(error))}
+    return ElectricCycle(pieces, _settled(cycle, error, dt), energy)

@@ -22,7 +22,6 @@ from typing import Any
 
 import numpy as np
 
-from excavator.analysis.operation import Operation
 from excavator.analysis.simulation import INTEGRATORS, Reference
 from excavator.dynamics.algorithms import bias_torques, inverse_dynamics, mass_matrix
 from excavator.dynamics.model import ExcavatorModel
@@ -37,7 +36,6 @@ __all__ = [
     "ElectricController",
     "ElectricPiece",
     "accelerations",
-    "electric_duty",
     "electric_pieces",
     "engine_electric_pieces",
     "rod_state",
@@ -228,21 +226,32 @@ def engine_electric_pieces(
     x0: np.ndarray,
     steps: int,
     chunk: int = 8192,
+    loads: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> Iterator[ElectricPiece]:
     """``electric_pieces`` (RK4) on the engine (``excavator.engine.electric``, the extra
-    ``[engine]``): the same controller, plant and integrator, generated as C."""
+    ``[engine]``): the same controller, plant and integrator, generated as C. ``loads``,
+    per sample (steps + 1), are a force on the teeth (N, frame I; (n, 3)), which the
+    controller feeds forward, and the payload (kg; (n,)), of plant and controller alike; by
+    default none and the models' own."""
     from excavator.engine.electric import build_electric_engine, electric_numbers, step_chunk
 
     engine = build_electric_engine(plant)
     numbers, drive = electric_numbers(controller.drive), controller.drive
-    masses = (plant.payload_mass, controller.model.payload_mass)
     gains = (controller.kp, controller.kd)
+    n = steps + 1
+    tip, payload = loads if loads is not None else (np.zeros((n, 3)), None)
+    masses = (
+        np.full(n, plant.payload_mass) if payload is None else payload,
+        np.full(n, controller.model.payload_mass) if payload is None else payload,
+    )
     x, charge = np.asarray(x0, dtype=float), _Charge(battery)
     for start in range(0, steps + 1, chunk):
         piece = reference(start, min(start + chunk, steps + 1))
         parts: list[tuple[np.ndarray, ...]] = []
+        here = slice(start, start + len(piece.q))
+        given = (tip[here], masses[0][here], masses[1][here])
         for first in range(0, len(piece.q), CHUNK_STEPS):
-            after, *rest = step_chunk(engine, piece, first, x, masses, gains, numbers)
+            after, *rest = step_chunk(engine, piece, first, x, given, gains, numbers)
             parts.append((np.vstack([x[None], after[:-1]]), *rest))
             x = after[-1]
         states, *columns = (np.concatenate(c) for c in zip(*parts, strict=True))
@@ -294,52 +303,3 @@ def _piece(
     return ElectricPiece(
         t, q, qd, qdd, rod, force, speed, torques, power, soc, limited, overspeed, error
     )
-
-
-@dataclass(frozen=True, repr=False)
-class ElectricDuty(Frozen):
-    """An operation followed exactly on electric actuators: the motors' ``torque`` and
-    ``speed`` (N m, rad/s; (N, 4)), the power ``flows`` (``excavator.electric.power``),
-    ``beyond``, where a torque passes what the motor can give at its speed (N, 4), and the
-    whole as an ElectricPiece (``piece``) for a ledger (``excavator.io.electric``)."""
-
-    torque: np.ndarray
-    speed: np.ndarray
-    flows: Flows
-    beyond: np.ndarray
-    piece: ElectricPiece
-
-
-def electric_duty(
-    model: ExcavatorModel, drive: Drive, battery: Battery, op: Operation
-) -> ElectricDuty:
-    """The inverse of the simulation: the motor torques that give ``op``'s rod forces
-    (eq. 19) at its rod speeds through the screws, T_s = F lead / (2 pi c(F v)), and
-    accelerate the rotors, + J (2 pi / lead) xdd, xdd = J qdd + J' qd^2; what the battery
-    gives for them. Ideal tracking: what an operation costs, not whether a controller
-    follows it."""
-    jacobian, curvature = rod_state(model, op.q)
-    rod = jacobian * op.qdd + curvature * op.qd**2
-    speed = drive.speed(op.rate)
-    torque = drive.shaft_torque(op.force, op.rate) + drive.rotor_inertia * drive.ratio * rod
-    low, high = drive.torque_bounds(speed)
-    beyond = (torque < low - 1e-9) | (torque > high + 1e-9)
-    power = flows(drive, battery, torque, speed)
-    soc = _Charge(battery).after(power.chemical, float(op.t[1] - op.t[0]))
-    overspeed = np.abs(speed) >= drive.max_speed
-    piece = ElectricPiece(
-        op.t,
-        op.q,
-        op.qd,
-        op.qdd,
-        rod,
-        op.force,
-        speed,
-        torque,
-        power,
-        soc,
-        beyond,
-        overspeed,
-        np.zeros(len(op.t)),
-    )
-    return ElectricDuty(torque, speed, power, beyond, piece)

@@ -116,18 +116,15 @@ def _cycle_run(model: ExcavatorModel, dt: float, factor: float) -> tuple[Any, An
 
 
 def _cycle(model: ExcavatorModel, variant: Any, args: argparse.Namespace) -> dict[str, Any]:
-    """The dig-and-dump cycle on both: the hydraulic one simulated, slowed to the least
-    factor its circuit follows; the electric one the same motion followed exactly
-    (``electric_duty``)."""
+    """The dig-and-dump cycle on both, slowed to the least factor the circuit follows: each
+    tracked by its own controller, the payload and the soil's force the ideal cycle's."""
     import numpy as np
 
     from excavator.analysis.actuation import ledger
     from excavator.analysis.comparison import FOLLOWS, shortest_period
-    from excavator.analysis.cycle import PHASES
-    from excavator.analysis.electric import electric_duty
+    from excavator.analysis.cycle import PHASES, electric_cycle
     from excavator.dynamics.model import load_model
     from excavator.electric.drive import drive_of
-    from excavator.electric.power import battery_of
     from excavator.hydraulics.circuit import circuit_of
     from excavator.hydraulics.cylinders import CYLINDERS
     from excavator.io.electric import ElectricTotals
@@ -143,29 +140,36 @@ def _cycle(model: ExcavatorModel, variant: Any, args: argparse.Namespace) -> dic
         )
     cycle, run, error = _cycle_run(model, args.dt, factor)
     efficiency = circuit_of(model.params).pump_efficiency
-    t = run.sim.column("t")
-    during = t <= cycle.t[-1]
+    t, end = run.sim.column("t"), float(cycle.t[-1])
     shaft = run.sim.column("pump_pressure") * run.sim.column("pump_flow") / efficiency
-    plant, drive = load_model(variant, 0.0), drive_of(variant)
-    duty = electric_duty(plant, drive, battery_of(variant), cycle.operation)
-    chemical = duty.flows.chemical
-    book = ElectricTotals(variant, drive, float(cycle.t[1] - cycle.t[0]), float("inf"))
-    book.add(duty.piece)
-    hydraulic = ledger(run.sim, efficiency, 0, len(cycle.t) - 1)
+    plant = load_model(variant, 0.0)
+    electric = electric_cycle(plant, cycle)
+    book = ElectricTotals(variant, drive_of(variant), float(cycle.t[1] - cycle.t[0]), end)
+    for piece in electric.pieces:
+        book.add(piece)
+    samples = {
+        name: np.concatenate([getattr(p, name) for p in electric.pieces])
+        for name in ("t", "error", "limited", "overspeed")
+    }
+    inside = samples["t"] <= end
+    late = inside & (samples["t"] >= 1.0)
+    flags = (samples["limited"] + samples["overspeed"])[inside] > 0
+    chemical = np.concatenate([p.flows.chemical for p in electric.pieces])[inside]
     return {
         "factor": factor,
-        "duration_s": float(cycle.t[-1]),
+        "duration_s": end,
         "hydraulic": {
             "energy_J": sum(run.shaft[p] for p in PHASES),
-            "lines_J": _grouped(hydraulic.lines),
-            "peak_power_W": float(shaft[during].max()),
+            "lines_J": _grouped(ledger(run.sim, efficiency, 0, len(cycle.t) - 1).lines),
+            "peak_power_W": float(shaft[t <= end].max()),
             "tracking_error_m": error,
         },
         "electric": {
-            "energy_J": float(np.sum((chemical[1:] + chemical[:-1]) / 2 * np.diff(cycle.t))),
-            "lines_J": {k: v for k, v in book.whole().items() if k != "battery"},
+            "energy_J": sum(electric.battery[p] for p in PHASES),
+            "lines_J": {k: v for k, v in book.cycles[0].items() if k != "battery"},
             "peak_power_W": float(chemical.max()),
-            "beyond_a_limit": [c for k, c in enumerate(CYLINDERS) if duty.beyond[:, k].any()],
+            "tracking_error_m": float(samples["error"][late].max()),
+            "at_a_limit": [c for k, c in enumerate(CYLINDERS) if flags[:, k].any()],
         },
     }
 
@@ -336,7 +340,7 @@ def _cycle_text(r: dict[str, Any]) -> str:
     lines = [
         "",
         f"The dig-and-dump cycle in {CYCLE_SOIL} (excavator cycle's), its durations times "
-        f"{c['factor']:.2f}: {c['duration_s']:.2f} s; the electric machine follows it exactly",
+        f"{c['factor']:.2f}: {c['duration_s']:.2f} s",
         "",
         _row("", "hydraulic", "electric"),
         _row("energy per cycle [J]", h["energy_J"], e["energy_J"], ".1f"),
@@ -353,9 +357,9 @@ def _cycle_text(r: dict[str, Any]) -> str:
         "Where the electric cycle's energy went [J]:",
         *(f"  {k:<32}{v:>12.1f}" for k, v in e["lines_J"].items()),
         "",
-        f"Point 3 off its path in the hydraulic cycle: {1e3 * h['tracking_error_m']:.2f} mm at "
-        f"most after 1 s. Electric actuators beyond a limit: "
-        f"{', '.join(e['beyond_a_limit']) or 'none'}.",
+        f"Point 3 off its path after 1 s: {1e3 * h['tracking_error_m']:.2f} mm on the "
+        f"hydraulics, {1e3 * e['tracking_error_m']:.2f} mm on the electric actuators. Motors at "
+        f"a limit: {', '.join(e['at_a_limit']) or 'none'}.",
     ]
     return "\n".join(lines) + "\n"
 

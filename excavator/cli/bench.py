@@ -411,11 +411,13 @@ def _electric_rows(model: ExcavatorModel, repeats: int) -> list[Row]:
 
     electric = build_electric_engine(plant)  # compiled (once per structure) before the clock
     numbers, gains = electric_numbers(drive), (controller.kp, controller.kd)
+    samples = len(reference.q)
+    loads = (np.zeros((samples, 3)), np.zeros(samples), np.zeros(samples))
 
     def compiled() -> None:
         x = x0
         for first in range(0, ENGINE_STEPS, CHUNK):
-            after, *_ = step_chunk(electric, reference, first, x, (0.0, 0.0), gains, numbers)
+            after, *_ = step_chunk(electric, reference, first, x, loads, gains, numbers)
             x = after[-1]
 
     def simulation() -> None:

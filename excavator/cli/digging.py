@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from excavator.cli import options
-from excavator.cli.common import write_text
+from excavator.cli.common import need_engine, write_text
 from excavator.cli.registry import Command, Failures
 from excavator.errors import ExcavatorError
 
@@ -88,10 +88,11 @@ def _cycle_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--actuation",
-        choices=("force", "hydraulic"),
+        choices=("force", "hydraulic", "electric"),
         default="force",
         help="hydraulic: also track the cycle on the machine's hydraulics, for the cycle time "
-        "and the pump's energy by phase (needs the [engine] extra) (default: force)",
+        "and the pump's energy by phase; electric: on its electric actuators, the battery's "
+        "(both need the [engine] extra) (default: force)",
     )
     parser.add_argument(
         "--plot",
@@ -145,10 +146,19 @@ def cycle(args: argparse.Namespace, outputs: Outputs) -> Failures:
         swing=math.radians(args.swing),
         dump_height=args.dump_height,
     )
-    if args.actuation == "hydraulic" and args.format in ("csv", "json"):
-        raise ExcavatorError("--actuation hydraulic prints a table: use --format table or markdown")
-    hydraulic = args.actuation == "hydraulic"
-    run = dig_cycle(model, soil, spec, min(args.dt, HYDRAULIC_STEP) if hydraulic else args.dt)
+    if args.actuation != "force" and args.format in ("csv", "json"):
+        raise ExcavatorError(
+            f"--actuation {args.actuation} prints a table: use --format table or markdown"
+        )
+    if args.actuation == "electric" and args.plot is not None:
+        raise ExcavatorError("--plot draws pressures: it needs --actuation force or hydraulic")
+    if args.actuation == "electric":
+        from excavator.electric.drive import drive_of
+
+        need_engine("--actuation electric")
+        drive_of(model.params)  # one line before anything is computed, where it has none
+    tracked = args.actuation != "force"
+    run = dig_cycle(model, soil, spec, min(args.dt, HYDRAULIC_STEP) if tracked else args.dt)
     title = (
         f"Dig-and-dump cycle in {soil.name}: cut {args.depth:g} m deep and {args.length:g} m "
         f"long from {args.radius:g} m, swing {args.swing:g} deg, dump at {args.dump_height:g} m; "
@@ -164,7 +174,14 @@ def cycle(args: argparse.Namespace, outputs: Outputs) -> Failures:
 
     width = terminal_width(args.width, sys.stdout if args.output is None else None)
     text = cycle_text(run, model.params, density, args.format, title, width)
-    if hydraulic:
+    if args.actuation == "electric":
+        from excavator.analysis.cycle import electric_cycle
+        from excavator.io.cycles import electric_cycle_text
+
+        text += electric_cycle_text(
+            electric_cycle(model, run), run, density, args.format == "markdown", width
+        )
+    if args.actuation == "hydraulic":
         from excavator.analysis.cycle import hydraulic_cycle
         from excavator.io.cycles import hydraulic_cycle_text
 
@@ -185,6 +202,7 @@ CYCLE = Command(
     (
         "excavator cycle --soil clay --depth 0.25",
         "excavator cycle --actuation hydraulic --plot cycle.png",
+        "excavator cycle --actuation electric --params my_electric_machine.yaml",
     ),
     machine=False,
     size=_cycle_size,

@@ -2,10 +2,11 @@
 RK4 as one casadi function over CHUNK steps, generated as C, compiled once per structure and
 cached beside the step engine's libraries (``excavator.engine.engine``).
 
-``electric_rollout(x, q_ref, qd_ref, qdd_ref, plant_payload, controller_payload, kp, kd, dt,
-electric, machine)`` gives, for each step, the state after it (8), and at the state before
-it the motor torques held (4), the joint accelerations (4), the rod forces (4), the rods'
-accelerations (4), where a torque was clipped (4, 1 or 0) and the motors' speeds (4). The
+``electric_rollout(x, q_ref, qd_ref, qdd_ref, f_tip, plant_payload, controller_payload, kp,
+kd, dt, electric, machine)``, the reference, the force on the teeth and the payloads given per
+step, gives for each step the state after it (8), and at the state before it the motor
+torques held (4), the joint accelerations (4), the rod forces (4), the rods' accelerations
+(4), where a torque was clipped (4, 1 or 0) and the motors' speeds (4). The
 drive's numbers (``electric_numbers``: 2 pi / lead per joint, the screw's two efficiencies,
 the rotor's inertia, the top speed and the peak curve's coefficients, padded to PEAK_TERMS)
 are a runtime input, as the machine's numbers are: one library serves every drive and
@@ -117,15 +118,17 @@ def _plant(
     x: Any,
     torque: Any,
     mass: Any,
+    tip: Any,
     modes: Any = None,
 ) -> Any:
     """qdd, the rod forces, the rods' accelerations and the screws' modes at state ``x``
-    under held ``torque``: the modes solved for, or ``modes`` held."""
+    under held ``torque`` and the force ``tip`` (N, frame I) on the teeth: the modes solved
+    for, or ``modes`` held."""
     q, qd = x[:4], x[4:]
     jacobian, curvature = rods(q)
     rate = jacobian * qd
     inertia = symbolic.mass_matrix(machine.chain, machine.payload, q, mass)
-    bias = machine.inverse(q, qd, ca.SX.zeros(4), mass)
+    bias = machine.inverse(q, qd, ca.SX.zeros(4), mass, tip)
     m = drive.rotor * drive.ratio**2
     driving = torque * drive.ratio * rate >= 0 if modes is None else modes
     for _ in range(MODE_PASSES if modes is None else 1):
@@ -143,6 +146,7 @@ def _plant(
 def _step(machine: PlantModel) -> Any:
     sym = ca.SX.sym
     x, q_ref, qd_ref, qdd_ref = sym("x", 8), sym("q_ref", 4), sym("qd_ref", 4), sym("qdd_ref", 4)
+    tip = sym("f_tip", 3)
     plant, controller, kp, kd, dt = sym("plant"), sym("ctrl"), sym("kp"), sym("kd"), sym("dt")
     numbers = sym("electric", ELECTRIC)
     drive = _Drive(numbers)
@@ -151,7 +155,7 @@ def _step(machine: PlantModel) -> Any:
     rods = _rods(machine)
     jacobian, curvature = rods(q)
     rate = jacobian * qd
-    force = machine.inverse(q, qd, command, controller) / jacobian
+    force = machine.inverse(q, qd, command, controller, tip) / jacobian
     wanted = force / (drive.factor(force * rate >= 0) * drive.ratio) + drive.rotor * drive.ratio * (
         jacobian * command + curvature * qd**2
     )
@@ -159,16 +163,17 @@ def _step(machine: PlantModel) -> Any:
     torque = ca.fmin(ca.fmax(wanted, low), high)
     limited = ca.fabs(torque - wanted) > 1e-9 * (1 + ca.fabs(wanted))
 
-    qdd, rod_force, rod, modes = _plant(machine, drive, rods, x, torque, plant)
+    qdd, rod_force, rod, modes = _plant(machine, drive, rods, x, torque, plant, tip)
 
     def f(s: Any) -> Any:
-        return ca.vertcat(s[4:], _plant(machine, drive, rods, s, torque, plant, modes)[0])
+        return ca.vertcat(s[4:], _plant(machine, drive, rods, s, torque, plant, tip, modes)[0])
 
     k1 = ca.vertcat(qd, qdd)  # RK4, its first stage shared with the outputs
     k2 = f(x + dt / 2 * k1)
     k3 = f(x + dt / 2 * k2)
     after = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + f(x + dt * k3))
-    inputs = [x, q_ref, qd_ref, qdd_ref, plant, controller, kp, kd, dt, numbers, machine.inputs]
+    inputs = [x, q_ref, qd_ref, qdd_ref, tip, plant, controller, kp, kd, dt, numbers]
+    inputs.append(machine.inputs)
     outputs = [after, torque, qdd, rod_force, rod, limited, drive.ratio * rate]
     step = ca.Function("electric_step", inputs, outputs)
     return step.mapaccum(NAME, CHUNK, [0], [0])
@@ -211,16 +216,19 @@ def step_chunk(
     reference: Any,
     first: int,
     x: np.ndarray,
-    masses: tuple[float, float],
+    loads: tuple[np.ndarray, np.ndarray, np.ndarray],
     gains: tuple[float, float],
     drive: np.ndarray,
 ) -> tuple[np.ndarray, ...]:
     """One call: up to CHUNK steps from the sample ``first`` of ``reference`` (a Reference)
-    from state ``x``; the states after each step (n, 8) and, at each sample, the torques,
-    qdd, forces, rods' accelerations, clipping flags and motor speeds (n, 4 each)."""
+    from state ``x``, with ``loads`` per sample of the reference: the force on the teeth
+    (N, frame I; (n, 3)), the plant's payload and the controller's (kg; (n,) each). The
+    states after each step (n, 8) and, at each sample, the torques, qdd, forces, rods'
+    accelerations, clipping flags and motor speeds (n, 4 each)."""
     n = min(CHUNK, len(reference.q) - first)
     rows = [np.asarray(a[first : first + n]) for a in (reference.q, reference.qd, reference.qdd)]
+    rows += [np.asarray(a[first : first + n]).reshape(n, -1) for a in loads]
     padded = [np.vstack([r, np.repeat(r[-1:], CHUNK - n, axis=0)]).T for r in rows]
     call = partial(engine.function, x, *padded)
-    outputs = call(masses[0], masses[1], gains[0], gains[1], reference.dt, drive, engine.numbers)
+    outputs = call(gains[0], gains[1], reference.dt, drive, engine.numbers)
     return tuple(np.asarray(o)[:, :n].T for o in outputs)

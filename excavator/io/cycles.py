@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from excavator.analysis.cycle import PHASES, SETTLED, Cycle, HydraulicCycle
+from excavator.analysis.cycle import PHASES, SETTLED, Cycle, ElectricCycle, HydraulicCycle
 from excavator.analysis.feasibility import Feasibility, feasibility
 from excavator.hydraulics.circuit import Duty, duty
 from excavator.hydraulics.cylinders import CYLINDERS
@@ -28,6 +28,7 @@ __all__ = [
     "CycleSummary",
     "cycle_summary",
     "cycle_text",
+    "electric_cycle_text",
     "hydraulic_cycle_text",
 ]
 
@@ -102,7 +103,7 @@ def _phase_rows(cycle: Cycle, load: Duty, flags: Feasibility) -> list[list[str]]
                 name,
                 f"{cycle.t[k][0]:.2f}-{cycle.t[k][-1]:.2f}",
                 *(f"{x / 1e3:.2f}" for x in np.abs(cycle.operation.force[k]).max(axis=0)),
-                *(f"{x / 1e6:.1f}" for x in load.pressure[k].max(axis=0)),
+                *(_mpa(x) for x in load.pressure[k].max(axis=0)),
                 f"{np.linalg.norm(cycle.tip_force[k], axis=1).max() / 1e3:.2f}",
                 f"{cycle.payload[k][-1]:.1f}",
                 f"{_delivered(cycle, k) / 1e3:.2f}",
@@ -119,7 +120,7 @@ def _time_rows(cycle: Cycle, load: Duty, every: float = 0.25) -> list[list[str]]
             f"{cycle.t[i]:.2f}",
             PHASES[int(cycle.phase[i])],
             *(f"{x / 1e3:.2f}" for x in cycle.operation.force[i]),
-            *(f"{x / 1e6:.1f}" for x in load.pressure[i]),
+            *(_mpa(x) for x in load.pressure[i]),
             f"{np.linalg.norm(cycle.tip_force[i]) / 1e3:.2f}",
             f"{cycle.payload[i]:.1f}",
         ]
@@ -194,9 +195,7 @@ def cycle_text(
         f"({cycle.payload.max():.1f} kg); the cylinders deliver {summary.energy / 1e3:.2f} kJ: "
         f"specific energy {summary.specific / 1e3:.1f} kJ per bank m^3.\n"
         f"Peak tip force {summary.peak_tip_force / 1e3:.2f} kN; peak pressures "
-        + ", ".join(
-            f"{c} {p / 1e6:.1f}" for c, p in zip(CYLINDERS, summary.peak_pressure, strict=True)
-        )
+        + ", ".join(f"{c} {_mpa(p)}" for c, p in zip(CYLINDERS, summary.peak_pressure, strict=True))
         + " MPa."
     )
     if fit is not None:
@@ -251,6 +250,54 @@ def hydraulic_cycle_text(
     )
     text = (
         f"Cycle time: {finished}. The pump's shaft energy {total / 1e3:.2f} kJ: "
+        f"{total / volume / 1e3:.1f} kJ per bank m^3."
+    )
+    if fit is not None:
+        intro, text = fitted(intro, fit), fitted(text, fit)
+    return f"\n{head}{intro}\n\n{table_text(header, rows, markdown, fit)}\n\n{text}\n"
+
+
+def _mpa(pressure: float) -> str:
+    """A pressure (Pa) in MPa to 0.1, or "—" where the actuator has none (not hydraulic)."""
+    return "—" if np.isnan(pressure) else f"{pressure / 1e6:.1f}"
+
+
+def electric_cycle_text(
+    run: ElectricCycle, cycle: Cycle, density: float, markdown: bool, width: int | None = None
+) -> str:
+    """The cycle on electric actuators: by phase, the battery's energy, point 3's largest
+    lag and the motors at a limit; then the cycle time and the energy per bank cubic
+    metre."""
+    error = np.concatenate([p.error for p in run.pieces])
+    flags = np.concatenate([p.limited + p.overspeed for p in run.pieces]) > 0
+    n, rows = len(cycle.t), []
+    for j, name in enumerate((*PHASES, "settle")):
+        k = np.nonzero(cycle.phase == j)[0] if j < len(PHASES) else np.arange(n - 1, len(error))
+        limited = [c for i, c in enumerate(CYLINDERS) if flags[k, i].any()]
+        rows.append(
+            [
+                name,
+                f"{run.battery[name] / 1e3:.2f}",
+                f"{1e3 * error[k].max():.0f}",
+                ", ".join(limited) or "-",
+            ]
+        )
+    header = ["phase", "battery energy [kJ]", "point 3 behind [mm]", "motors at a limit"]
+    volume = float(cycle.payload.max()) / density
+    total = sum(run.battery.values())
+    finished = (
+        f"the arm is within {1e3 * SETTLED:.0f} mm of the cycle's end at {run.time:.2f} s"
+        if np.isfinite(run.time)
+        else "the arm does not reach the cycle's end in the time allowed"
+    )
+    head = "### " if markdown else ""
+    fit = None if markdown else width
+    intro = (
+        "On electric actuators (the computed-torque controller tracks the cycle; the soil's "
+        "force and the payload as above)"
+    )
+    text = (
+        f"Cycle time: {finished}. The battery's energy {total / 1e3:.2f} kJ: "
         f"{total / volume / 1e3:.1f} kJ per bank m^3."
     )
     if fit is not None:
