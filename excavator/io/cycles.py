@@ -235,26 +235,44 @@ def hydraulic_cycle_text(
         ]
     )
     header = ["phase", "pump shaft energy [kJ]", "pump saturated", "point 3 behind [mm]"]
-    volume = float(cycle.payload.max()) / density
-    total = sum(run.shaft.values())
+    intro = "On the hydraulics (the valve controller tracks the cycle"
+    tracked = _Tracked(header, rows, run.time, sum(run.shaft.values()), "The pump's shaft energy")
+    return _tracked_text(tracked, intro, float(cycle.payload.max()) / density, markdown, width)
+
+
+@dataclass(frozen=True)
+class _Tracked:
+    """A cycle tracked on actuators, for its text: the phases' table (``header``, ``rows``),
+    the ``time`` it settles (s, or nan), its ``total`` energy (J) and what that is."""
+
+    header: list[str]
+    rows: list[list[str]]
+    time: float
+    total: float
+    what: str
+
+
+def _tracked_text(
+    tracked: _Tracked, intro: str, volume: float, markdown: bool, width: int | None
+) -> str:
+    """The section of a tracked cycle: ``intro``, the table, the cycle time and the energy
+    per bank cubic metre of ``volume``."""
     finished = (
-        f"the arm is within {1e3 * SETTLED:.0f} mm of the cycle's end at {run.time:.2f} s"
-        if np.isfinite(run.time)
+        f"the arm is within {1e3 * SETTLED:.0f} mm of the cycle's end at {tracked.time:.2f} s"
+        if np.isfinite(tracked.time)
         else "the arm does not reach the cycle's end in the time allowed"
     )
     head = "### " if markdown else ""
     fit = None if markdown else width
-    intro = (
-        "On the hydraulics (the valve controller tracks the cycle; the soil's force and the "
-        "payload as above)"
-    )
+    intro = f"{intro}; the soil's force and the payload as above)"
     text = (
-        f"Cycle time: {finished}. The pump's shaft energy {total / 1e3:.2f} kJ: "
-        f"{total / volume / 1e3:.1f} kJ per bank m^3."
+        f"Cycle time: {finished}. {tracked.what} {tracked.total / 1e3:.2f} kJ: "
+        f"{tracked.total / volume / 1e3:.1f} kJ per bank m^3."
     )
     if fit is not None:
         intro, text = fitted(intro, fit), fitted(text, fit)
-    return f"\n{head}{intro}\n\n{table_text(header, rows, markdown, fit)}\n\n{text}\n"
+    table = table_text(tracked.header, tracked.rows, markdown, fit)
+    return f"\n{head}{intro}\n\n{table}\n\n{text}\n"
 
 
 def _mpa(pressure: float) -> str:
@@ -283,23 +301,6 @@ def electric_cycle_text(
             ]
         )
     header = ["phase", "battery energy [kJ]", "point 3 behind [mm]", "motors at a limit"]
-    volume = float(cycle.payload.max()) / density
-    total = sum(run.battery.values())
-    finished = (
-        f"the arm is within {1e3 * SETTLED:.0f} mm of the cycle's end at {run.time:.2f} s"
-        if np.isfinite(run.time)
-        else "the arm does not reach the cycle's end in the time allowed"
-    )
-    head = "### " if markdown else ""
-    fit = None if markdown else width
-    intro = (
-        "On electric actuators (the computed-torque controller tracks the cycle; the soil's "
-        "force and the payload as above)"
-    )
-    text = (
-        f"Cycle time: {finished}. The battery's energy {total / 1e3:.2f} kJ: "
-        f"{total / volume / 1e3:.1f} kJ per bank m^3."
-    )
-    if fit is not None:
-        intro, text = fitted(intro, fit), fitted(text, fit)
-    return f"\n{head}{intro}\n\n{table_text(header, rows, markdown, fit)}\n\n{text}\n"
+    intro = "On electric actuators (the computed-torque controller tracks the cycle"
+    tracked = _Tracked(header, rows, run.time, sum(run.battery.values()), "The battery's energy")
+    return _tracked_text(tracked, intro, float(cycle.payload.max()) / density, markdown, width)
