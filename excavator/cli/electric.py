@@ -143,4 +143,4 @@ def electric_energy(args: argparse.Namespace, outputs: Outputs) -> Failures:
     for piece in pieces:
         totals.add(piece)
     head = f"Energy ledger, {_what(args, plant)[0].lower()}{_what(args, plant)[1:]}"
-    return write_text(outputs, args, ledger_text(totals, plant, head, args.format))
+    return write_text(outputs, args, ledger_text(totals, head, args.format))

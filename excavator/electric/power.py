@@ -27,6 +27,11 @@ class Battery(Frozen):
     resistance: float
     braking: str
 
+    def hours(self, energy: float, seconds: float) -> float:
+        """Hours a full charge lasts drawing ``energy`` (J) every ``seconds`` (s); inf where
+        nothing is drawn."""
+        return float("inf") if energy <= 0 else self.capacity * seconds / energy / 3600
+
     @property
     def max_power(self) -> float:
         """The most the battery can deliver at its terminals (W): V^2 / (4 R)."""

@@ -9,8 +9,8 @@ import json
 import numpy as np
 
 from excavator.analysis.electric import ElectricPiece
-from excavator.dynamics.model import ExcavatorModel
 from excavator.electric.drive import Drive
+from excavator.electric.power import battery_of
 from excavator.electric.thermal import Repeated, heating, repeated, thermal_of
 from excavator.hydraulics.cylinders import CYLINDERS
 from excavator.kinematics.path import MOVE_PERIOD
@@ -45,7 +45,7 @@ class ElectricTotals:
         self.peak_torque, self.peak_speed = np.zeros(4), np.zeros(4)
         self.peak_power, self.late_error, self.end = 0.0, 0.0, 0.0
         self.soc, self.samples = 1.0, 0
-        self._last: ElectricPiece | None = None
+        self._last: tuple[float, dict[str, np.ndarray]] | None = None  # last sample's t, powers
         self._share: list[np.ndarray] = []
         self._last_cycle: np.ndarray | None = None
 
@@ -67,12 +67,12 @@ class ElectricTotals:
 
     def add(self, piece: ElectricPiece) -> None:
         """One piece; its first sample follows the last piece's last."""
-        powers = self._powers(piece)
-        t = piece.t
+        powers, t = self._powers(piece), piece.t
+        ending = {k: v[-1:] for k, v in powers.items()}
         if self._last is not None:  # the interval between the last piece and this one
-            last = self._powers(self._last)
-            powers = {k: np.concatenate([last[k][-1:], v]) for k, v in powers.items()}
-            t = np.concatenate([self._last.t[-1:], t])
+            before, last = self._last
+            powers = {k: np.concatenate([last[k], v]) for k, v in powers.items()}
+            t = np.concatenate([[before], t])
         cycle = np.floor(t[:-1] / self.period + 1e-9).astype(int)
         for k in np.unique(cycle):
             inside = cycle == k
@@ -97,30 +97,32 @@ class ElectricTotals:
             float(piece.soc[-1]),
             self.samples + len(piece.t),
         )
-        self._last = piece
+        self._last = (float(piece.t[-1]), ending)
 
     def _heat(self, piece: ElectricPiece) -> None:
-        """Keep the heating of the cycle under way; a finished cycle becomes the last one."""
+        """Keep the heating of the cycle under way; a finished cycle becomes the last one.
+        The piece is cut where its samples start a cycle (whole arrays, not sample by
+        sample)."""
         share = heating(self.drive, piece.torque)
         per_cycle = round(self.period / self.dt) if np.isfinite(self.period) else 0
-        start = self.samples
-        for i in range(len(share)):
-            if per_cycle and (start + i) % per_cycle == 0 and self._share:
-                self._last_cycle = np.array(self._share)
-                self._share = []
-            self._share.append(share[i])
+        index = self.samples + np.arange(len(share))
+        starts = np.flatnonzero(index % per_cycle == 0) if per_cycle else np.zeros(0, int)
+        head, *cycles = np.split(share, starts)  # each of ``cycles`` starts a cycle
+        if len(head):
+            self._share.append(head)
+        for part in cycles:
+            if self._share:  # the cycle under way ends where this part starts
+                self._last_cycle = np.concatenate(self._share)
+            self._share = [part]
 
     def heat(self) -> Repeated:
         """The motors' heat over the last whole cycle (or the run, if shorter) repeated."""
-        cycle = self._last_cycle if self._last_cycle is not None else np.array(self._share)
+        cycle = self._last_cycle if self._last_cycle is not None else np.concatenate(self._share)
         return repeated(thermal_of(self.params, self.drive), cycle, self.dt)
 
     def drive_hours(self) -> float:
         """Hours a full battery lasts at this run's mean draw (inf if it draws none)."""
-        assert self.params.electric is not None
-        drawn = self.whole()["battery"]
-        capacity = self.params.electric["battery"]["capacity"]
-        return float("inf") if drawn <= 0 else capacity * self.end / drawn / 3600
+        return battery_of(self.params).hours(self.whole()["battery"], self.end)
 
     def whole(self) -> dict[str, float]:
         """The ledger of the whole run (J)."""
@@ -168,7 +170,7 @@ def electric_summary(totals: ElectricTotals, wall: float) -> str:
     )
 
 
-def ledger_text(totals: ElectricTotals, plant: ExcavatorModel, head: str, fmt: str) -> str:
+def ledger_text(totals: ElectricTotals, head: str, fmt: str) -> str:
     """The ledger per run and per cycle, as a table or JSON."""
     book, cycles = totals.whole(), totals.cycles
     ends = {k: (k + 1) * totals.period for k in cycles}
