@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable
+from typing import TypeVar
 
 import numpy as np
 
@@ -24,7 +25,14 @@ from excavator.hydraulics.cylinders import CYLINDERS
 from excavator.hydraulics.forces import relief_force_limits
 from excavator.machine.parameters import Parameters, require_hydraulic
 
-__all__ = ["FOLLOWS", "PERIOD_STEP", "electric_variant", "shortest_period", "top_speeds"]
+__all__ = [
+    "FOLLOWS",
+    "PERIOD_STEP",
+    "electric_variant",
+    "shortest_period",
+    "shortest_run",
+    "top_speeds",
+]
 
 FOLLOWS = 0.01
 """m: how close point 3 must stay to its path after the first second for a circuit to
@@ -92,3 +100,30 @@ def shortest_period(
         middle = (low + high) / 2
         low, high = (low, middle) if follows(middle) else (middle, high)
     return high
+
+
+Run = TypeVar("Run")
+
+
+def shortest_run(
+    run: Callable[[float], Run],
+    passes: Callable[[Run], bool],
+    low: float = 3.0,
+    high: float = 6.0,
+    limit: float = 60.0,
+    step: float = PERIOD_STEP,
+) -> tuple[float, Run]:
+    """``shortest_period`` of ``passes(run(x))``, and the run there: kept, not run again.
+    The value found is always the last one that passed, so only that run is kept."""
+    kept: dict[float, Run] = {}
+
+    def follows(x: float) -> bool:
+        result = run(x)
+        if not passes(result):
+            return False
+        kept.clear()
+        kept[x] = result
+        return True
+
+    found = shortest_period(follows, low, high, limit, step)
+    return found, kept[found]

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from functools import partial
 from typing import TYPE_CHECKING, Any
 
 from excavator.cli import options
@@ -121,27 +122,30 @@ def _cycle(model: ExcavatorModel, variant: Any, args: argparse.Namespace) -> dic
     import numpy as np
 
     from excavator.analysis.actuation import ledger
-    from excavator.analysis.comparison import FOLLOWS, shortest_period
+    from excavator.analysis.comparison import FOLLOWS, shortest_run
     from excavator.analysis.cycle import PHASES, electric_cycle
     from excavator.dynamics.model import load_model
     from excavator.electric.drive import drive_of
+    from excavator.electric.power import battery_of
     from excavator.hydraulics.circuit import circuit_of
     from excavator.hydraulics.cylinders import CYLINDERS
     from excavator.io.electric import ElectricTotals
 
     factor = args.cycle_factor
     if factor is None:
-        factor = shortest_period(
-            lambda f: _cycle_run(model, args.dt, f)[2] <= FOLLOWS, 1.0, 1.5, 20.0, 0.05
+        factor, (cycle, run, error) = shortest_run(
+            partial(_cycle_run, model, args.dt), lambda r: r[2] <= FOLLOWS, 1.0, 1.5, 20.0, 0.05
         )
         say(
             f"compare: the circuit follows the dig-and-dump cycle at {factor:.2f} times its "
             "durations"
         )
-    cycle, run, error = _cycle_run(model, args.dt, factor)
+    else:
+        cycle, run, error = _cycle_run(model, args.dt, factor)
     efficiency = circuit_of(model.params).pump_efficiency
     t, end = run.sim.column("t"), float(cycle.t[-1])
-    shaft = run.sim.column("pump_pressure") * run.sim.column("pump_flow") / efficiency
+    shaft = _shaft_power(run.sim, efficiency)
+    battery = battery_of(variant)
     plant = load_model(variant, 0.0)
     electric = electric_cycle(plant, cycle)
     book = ElectricTotals(variant, drive_of(variant), float(cycle.t[1] - cycle.t[0]), end)
@@ -155,17 +159,21 @@ def _cycle(model: ExcavatorModel, variant: Any, args: argparse.Namespace) -> dic
     late = inside & (samples["t"] >= 1.0)
     flags = (samples["limited"] + samples["overspeed"])[inside] > 0
     chemical = np.concatenate([p.flows.chemical for p in electric.pieces])[inside]
+    hydraulic = sum(run.shaft[p] for p in PHASES)
+    drawn = sum(electric.battery[p] for p in PHASES)
     return {
         "factor": factor,
         "duration_s": end,
         "hydraulic": {
-            "energy_J": sum(run.shaft[p] for p in PHASES),
+            "energy_J": hydraulic,
             "lines_J": _grouped(ledger(run.sim, efficiency, 0, len(cycle.t) - 1).lines),
             "peak_power_W": float(shaft[t <= end].max()),
             "tracking_error_m": error,
+            "hours_per_battery": battery.hours(hydraulic / PUMP_DRIVE, end),
         },
         "electric": {
-            "energy_J": sum(electric.battery[p] for p in PHASES),
+            "energy_J": drawn,
+            "hours_per_battery": battery.hours(drawn, end),
             "lines_J": {k: v for k, v in book.cycles[0].items() if k != "battery"},
             "peak_power_W": float(chemical.max()),
             "tracking_error_m": float(samples["error"][late].max()),
@@ -176,7 +184,7 @@ def _cycle(model: ExcavatorModel, variant: Any, args: argparse.Namespace) -> dic
 
 def compare(args: argparse.Namespace, outputs: Outputs) -> Failures:
     from excavator.analysis.actuation import cycle_ledgers
-    from excavator.analysis.comparison import FOLLOWS, electric_variant, shortest_period, top_speeds
+    from excavator.analysis.comparison import FOLLOWS, electric_variant, shortest_run, top_speeds
     from excavator.hydraulics.circuit import circuit_of
     from excavator.machine.catalogue import machine_file
     from excavator.machine.parameters import load_parameters
@@ -187,14 +195,15 @@ def compare(args: argparse.Namespace, outputs: Outputs) -> Failures:
     variant = electric_variant(model.params, motor)
     period = args.period
     if period is None:
-        period = shortest_period(lambda p: _follows(model, args.dt, p)[1] <= FOLLOWS)
+        follows = partial(_follows, model, args.dt)
+        period, (sim, error) = shortest_run(follows, lambda r: r[1] <= FOLLOWS)
         say(f"compare: the circuit follows the move at {period:.2f} s and slower")
-    sim, error = _follows(model, args.dt, period)
+    else:
+        sim, error = _follows(model, args.dt, period)
     efficiency = circuit_of(model.params).pump_efficiency
     hydraulic = cycle_ledgers(sim, efficiency, period)[-1]
     second = sim.column("t") >= period
-    shaft_power = sim.column("pump_pressure") * sim.column("pump_flow") / efficiency
-    peak = float(shaft_power[second].max())
+    peak = float(_shaft_power(sim, efficiency)[second].max())
     totals = _electric(model, variant, args.dt, period)
     result = _result(model, variant, period, (error, peak), hydraulic, totals, top_speeds(variant))
     result["cycle"] = _cycle(model, variant, args)
@@ -214,17 +223,13 @@ def _result(
 ) -> dict[str, Any]:
     """The comparison as numbers (SI, per cycle); ``tracking`` is the hydraulic run's largest
     error after 1 s (m) and its pump shaft's peak power (W)."""
+    from excavator.electric.power import battery_of
     from excavator.hydraulics.cylinders import CYLINDERS
 
-    assert variant.electric is not None
-    capacity = variant.electric["battery"]["capacity"]
+    battery = battery_of(variant)
     cycle = totals.cycles[max(totals.cycles)]
     electric_from = cycle["battery"]
     shaft = hydraulic.shaft
-
-    def hours(energy: float) -> float:
-        return float("inf") if energy <= 0 else capacity / (energy / period) / 3600
-
     groups = _grouped(hydraulic.lines)
     return {
         "machine": model.params.path.name,
@@ -235,7 +240,7 @@ def _result(
             "lines_J": groups,
             "tracking_error_m": tracking[0],
             "peak_power_W": tracking[1],
-            "hours_per_battery": hours(shaft / PUMP_DRIVE),
+            "hours_per_battery": battery.hours(shaft / PUMP_DRIVE, period),
             "pump_drive_efficiency": PUMP_DRIVE,
         },
         "electric": {
@@ -244,7 +249,7 @@ def _result(
             "lines_J": {k: v for k, v in cycle.items() if k != "battery"},
             "tracking_error_m": totals.late_error,
             "peak_power_W": totals.peak_power,
-            "hours_per_battery": hours(electric_from),
+            "hours_per_battery": battery.hours(electric_from, period),
             "leads_mm": {
                 c: 1e3 * variant.cylinders[c]["lead"] for c in CYLINDERS if c in variant.cylinders
             },
@@ -257,8 +262,13 @@ def _result(
                 c for k, c in enumerate(CYLINDERS) if totals.limited[k] or totals.overspeed[k]
             ],
         },
-        "battery_kWh": capacity / 3.6e6,
+        "battery_kWh": battery.capacity / 3.6e6,
     }
+
+
+def _shaft_power(sim: Any, efficiency: float) -> Any:
+    """A hydraulic run's pump shaft power (W) at each sample: p Q / eta."""
+    return sim.column("pump_pressure") * sim.column("pump_flow") / efficiency
 
 
 def _grouped(lines: dict[str, float]) -> dict[str, float]:
@@ -309,12 +319,7 @@ def _text(r: dict[str, Any]) -> str:
             e["hours_per_battery"],
             ".1f",
         ),
-        "",
-        "Where the hydraulic cycle's energy went [J]:",
-        *(f"  {k:<32}{v:>12.1f}" for k, v in h["lines_J"].items()),
-        "Where the electric cycle's energy went [J]:",
-        *(f"  {k:<32}{v:>12.1f}" for k, v in e["lines_J"].items()),
-        "",
+        *_where(h, e),
         "Leads [mm]: "
         + ", ".join(f"{c} {v:.3f}" for c, v in e["leads_mm"].items())
         + f". At a limit: {', '.join(e['at_a_limit']) or 'none'}. The cycle repeated, the "
@@ -326,17 +331,21 @@ def _text(r: dict[str, Any]) -> str:
     return "\n".join(lines) + "\n" + _cycle_text(r)
 
 
+def _where(h: dict[str, Any], e: dict[str, Any]) -> list[str]:
+    """Where each machine's cycle's energy went, a line each (J), between empty lines."""
+    return [
+        "",
+        "Where the hydraulic cycle's energy went [J]:",
+        *(f"  {k:<32}{v:>12.1f}" for k, v in h["lines_J"].items()),
+        "Where the electric cycle's energy went [J]:",
+        *(f"  {k:<32}{v:>12.1f}" for k, v in e["lines_J"].items()),
+        "",
+    ]
+
+
 def _cycle_text(r: dict[str, Any]) -> str:
-    c, capacity = r["cycle"], r["battery_kWh"] * 3.6e6
+    c = r["cycle"]
     h, e = c["hydraulic"], c["electric"]
-
-    def hours(energy: float, efficiency: float = 1.0) -> float:
-        return (
-            float("inf")
-            if energy <= 0
-            else capacity / (energy / efficiency / c["duration_s"]) / 3600
-        )
-
     lines = [
         "",
         f"The dig-and-dump cycle in {CYCLE_SOIL} (excavator cycle's), its durations times "
@@ -347,16 +356,11 @@ def _cycle_text(r: dict[str, Any]) -> str:
         _row("peak power [kW]", h["peak_power_W"] / 1e3, e["peak_power_W"] / 1e3, ".2f"),
         _row(
             f"hours per {r['battery_kWh']:g} kWh",
-            hours(h["energy_J"], PUMP_DRIVE),
-            hours(e["energy_J"]),
+            h["hours_per_battery"],
+            e["hours_per_battery"],
             ".1f",
         ),
-        "",
-        "Where the hydraulic cycle's energy went [J]:",
-        *(f"  {k:<32}{v:>12.1f}" for k, v in h["lines_J"].items()),
-        "Where the electric cycle's energy went [J]:",
-        *(f"  {k:<32}{v:>12.1f}" for k, v in e["lines_J"].items()),
-        "",
+        *_where(h, e),
         f"Point 3 off its path after 1 s: {1e3 * h['tracking_error_m']:.2f} mm on the "
         f"hydraulics, {1e3 * e['tracking_error_m']:.2f} mm on the electric actuators. Motors at "
         f"a limit: {', '.join(e['at_a_limit']) or 'none'}.",
