@@ -20,7 +20,7 @@ from excavator.analysis.feasibility import Feasibility, feasibility
 from excavator.hydraulics.circuit import Duty, duty
 from excavator.hydraulics.cylinders import CYLINDERS
 from excavator.io.layout import fitted
-from excavator.io.tables import table_text
+from excavator.io.tables import cell, table_text
 from excavator.machine.parameters import Parameters
 
 __all__ = [
@@ -103,7 +103,7 @@ def _phase_rows(cycle: Cycle, load: Duty, flags: Feasibility) -> list[list[str]]
                 name,
                 f"{cycle.t[k][0]:.2f}-{cycle.t[k][-1]:.2f}",
                 *(f"{x / 1e3:.2f}" for x in np.abs(cycle.operation.force[k]).max(axis=0)),
-                *(_mpa(x) for x in load.pressure[k].max(axis=0)),
+                *(cell(x, 1, 1e-6) for x in load.pressure[k].max(axis=0)),
                 f"{np.linalg.norm(cycle.tip_force[k], axis=1).max() / 1e3:.2f}",
                 f"{cycle.payload[k][-1]:.1f}",
                 f"{_delivered(cycle, k) / 1e3:.2f}",
@@ -120,7 +120,7 @@ def _time_rows(cycle: Cycle, load: Duty, every: float = 0.25) -> list[list[str]]
             f"{cycle.t[i]:.2f}",
             PHASES[int(cycle.phase[i])],
             *(f"{x / 1e3:.2f}" for x in cycle.operation.force[i]),
-            *(_mpa(x) for x in load.pressure[i]),
+            *(cell(x, 1, 1e-6) for x in load.pressure[i]),
             f"{np.linalg.norm(cycle.tip_force[i]) / 1e3:.2f}",
             f"{cycle.payload[i]:.1f}",
         ]
@@ -195,7 +195,9 @@ def cycle_text(
         f"({cycle.payload.max():.1f} kg); the cylinders deliver {summary.energy / 1e3:.2f} kJ: "
         f"specific energy {summary.specific / 1e3:.1f} kJ per bank m^3.\n"
         f"Peak tip force {summary.peak_tip_force / 1e3:.2f} kN; peak pressures "
-        + ", ".join(f"{c} {_mpa(p)}" for c, p in zip(CYLINDERS, summary.peak_pressure, strict=True))
+        + ", ".join(
+            f"{c} {cell(p, 1, 1e-6)}" for c, p in zip(CYLINDERS, summary.peak_pressure, strict=True)
+        )
         + " MPa."
     )
     if fit is not None:
@@ -273,11 +275,6 @@ def _tracked_text(
         intro, text = fitted(intro, fit), fitted(text, fit)
     table = table_text(tracked.header, tracked.rows, markdown, fit)
     return f"\n{head}{intro}\n\n{table}\n\n{text}\n"
-
-
-def _mpa(pressure: float) -> str:
-    """A pressure (Pa) in MPa to 0.1, or "—" where the actuator has none (not hydraulic)."""
-    return "—" if np.isnan(pressure) else f"{pressure / 1e6:.1f}"
 
 
 def electric_cycle_text(

@@ -45,6 +45,7 @@ __all__ = [
     "Report",
     "SimulationTotals",
     "Totals",
+    "cell",
     "energies",
     "table_text",
     "write_electric",
@@ -366,12 +367,12 @@ def _human_rows(report: Report) -> list[list[str]]:
         columns.append((report.stability.margin[:, None], 3, 1.0))
     rows = []
     for i in range(len(op.t)):
-        cells = [_fmt(x, digits, scale) for values, digits, scale in columns for x in values[i]]
+        cells = [cell(x, digits, scale) for values, digits, scale in columns for x in values[i]]
         rows.append([*cells, _flags(report, i)])
     return rows
 
 
-def _fmt(x: float | None, digits: int, scale: float = 1.0) -> str:
+def cell(x: float | None, digits: int, scale: float = 1.0) -> str:
     """``x`` times ``scale`` to ``digits`` decimals; "—" where there is no value (None, NaN)."""
     return "—" if x is None or math.isnan(x) else f"{x * scale:.{digits}f}"
 
@@ -393,14 +394,14 @@ def _summary_rows(totals: Totals) -> list[list[str]]:
     return [
         [
             p["cylinder"],
-            _fmt(p["push"], 3, 1e-3),
-            _fmt(p["t_push"], 3),
-            _fmt(p["pull"], 3, 1e-3),
-            _fmt(p["t_pull"], 3),
-            _fmt(totals.pressure[k], 2, 1e-6),
-            _fmt(totals.flow[k], 2, _LITRES_PER_MINUTE),
-            _fmt(totals.delivered[k], 1),
-            _fmt(totals.returned[k], 1),
+            cell(p["push"], 3, 1e-3),
+            cell(p["t_push"], 3),
+            cell(p["pull"], 3, 1e-3),
+            cell(p["t_pull"], 3),
+            cell(totals.pressure[k], 2, 1e-6),
+            cell(totals.flow[k], 2, _LITRES_PER_MINUTE),
+            cell(totals.delivered[k], 1),
+            cell(totals.returned[k], 1),
         ]
         for k, p in enumerate(totals.peak_rows())
     ]
@@ -667,7 +668,7 @@ def _simulation_rows(
         [
             f"{sim.t[i]:.3f}",
             *(f"{np.degrees(x):.3f}" for x in sim.q[i]),
-            *(_fmt(f, 3, 1e-3) for f in sim.force[i]),
+            *(cell(f, 3, 1e-3) for f in sim.force[i]),
             f"{1e3 * sim.error[i]:.4f}",
             *([] if margin is None else [f"{margin.margin[i]:.3f}"]),
         ]
@@ -848,9 +849,9 @@ def _electric_rows(table: np.ndarray, columns: tuple[str, ...], every: int) -> l
         return [
             f"{get('t'):.3f}",
             *(f"{math.degrees(get(f'q{k}')):.2f}" for k in range(1, 5)),
-            *(_fmt(get(f"motor_torque{k}"), 2) for k in range(1, 5)),
-            *(_fmt(get(f"motor_speed{k}"), 1) for k in range(1, 5)),
-            *(_fmt(get(f"force{k}"), 2, 1e-3) for k in range(1, 5)),
+            *(cell(get(f"motor_torque{k}"), 2) for k in range(1, 5)),
+            *(cell(get(f"motor_speed{k}"), 1) for k in range(1, 5)),
+            *(cell(get(f"force{k}"), 2, 1e-3) for k in range(1, 5)),
             f"{get('battery_power') / 1e3:.3f}",
             f"{100 * get('battery_soc'):.4f}",
             f"{1e3 * get('error'):.2f}",
