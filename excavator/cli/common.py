@@ -162,3 +162,11 @@ def controller_payload(args: argparse.Namespace, plant: ExcavatorModel) -> float
     from excavator.machine.payload import resolve_payload
 
     return resolve_payload(plant.params, args.controller_payload, args.soil_density)
+
+
+def move_piece(params: Parameters, dt: float, period: float, start: int, stop: int) -> Reference:
+    """The move's samples ``start`` to ``stop`` (exclusive) of ``dt``, its figure-of-eight in
+    ``period`` s: a simulation's reference, piece by piece."""
+    from excavator.analysis.simulation import move_reference
+
+    return move_reference(params, dt, stop - 1, start, period)

@@ -7,12 +7,14 @@ from __future__ import annotations
 import argparse
 import time
 from collections.abc import Iterator
+from functools import partial
 from typing import TYPE_CHECKING, Any
 
 from excavator.cli.common import (
     controller_payload,
     joint_reference,
     machine_model,
+    move_piece,
     moving_joints,
     table_layout,
     write_text,
@@ -38,7 +40,6 @@ def _run(args: argparse.Namespace) -> tuple[ExcavatorModel, Any, Iterator[Electr
         electric_pieces,
         engine_electric_pieces,
     )
-    from excavator.analysis.simulation import move_reference
     from excavator.dynamics.model import load_model
     from excavator.electric.drive import drive_of
     from excavator.electric.power import battery_of
@@ -54,9 +55,7 @@ def _run(args: argparse.Namespace) -> tuple[ExcavatorModel, Any, Iterator[Electr
             return whole.piece(start, stop)
 
     else:
-
-        def reference(start: int, stop: int) -> Any:
-            return move_reference(plant.params, args.dt, stop - 1, start, args.period)
+        reference = partial(move_piece, plant.params, args.dt, args.period)
 
     gains = getattr(args, "gains", None) or (900.0, 60.0)
     known = hasattr(args, "controller_payload")  # simulate's; energy's controller knows

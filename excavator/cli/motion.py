@@ -14,6 +14,7 @@ from excavator.cli.common import (
     hydraulic_run,
     joint_reference,
     machine_model,
+    move_piece,
     moving_joints,
     need_engine,
     stability_columns,
@@ -26,7 +27,7 @@ from excavator.errors import ExcavatorError
 if TYPE_CHECKING:
     from collections.abc import Iterator
 
-    from excavator.analysis.simulation import Reference, Simulation
+    from excavator.analysis.simulation import Simulation
     from excavator.cli.registry import Size
     from excavator.dynamics.model import ExcavatorModel
     from excavator.io.output import Outputs
@@ -170,12 +171,6 @@ def _stepper(params: Parameters) -> Any:
     except ImportError:
         return simulate_pieces
     return engine_pieces
-
-
-def _reference(params: Parameters, dt: float, period: float, start: int, stop: int) -> Reference:
-    from excavator.analysis.simulation import move_reference
-
-    return move_reference(params, dt, stop - 1, start, period)
 
 
 def _kept(pieces: Iterator[Simulation], kept: list[Simulation]) -> Iterator[Simulation]:
@@ -507,7 +502,7 @@ def simulate(args: argparse.Namespace, outputs: Outputs) -> Failures:
     )
     out = outputs.open(args.output)
     html = None if args.html is None else outputs.open(args.html)
-    reference = partial(_reference, plant.params, args.dt, args.period)
+    reference = partial(move_piece, plant.params, args.dt, args.period)
     start = reference(0, 1)
     pieces = _stepper(plant.params)(
         plant,
