@@ -92,25 +92,6 @@ def _rods(machine: PlantModel) -> Any:
     return ca.Function("rods", [q], [jacobian, ca.diag(ca.jacobian(jacobian, q))])
 
 
-def _spd_solve(a: Any, b: Any) -> Any:
-    """x of a x = b for a symmetric positive definite ``a`` (n, n): Cholesky, a = L L^T,
-    then the two triangular solves, written out (fewer operations than casadi's QR)."""
-    n = b.shape[0]
-    low = [[ca.SX(0)] * n for _ in range(n)]
-    for i in range(n):
-        for j in range(i + 1):
-            total = a[i, j] - sum((low[i][k] * low[j][k] for k in range(j)), ca.SX(0))
-            low[i][j] = ca.sqrt(total) if i == j else total / low[j][j]
-    y: list[Any] = []
-    for i in range(n):
-        y.append((b[i] - sum((low[i][k] * y[k] for k in range(i)), ca.SX(0))) / low[i][i])
-    x: list[Any] = [ca.SX(0)] * n
-    for i in reversed(range(n)):
-        rest = sum((low[k][i] * x[k] for k in range(i + 1, n)), ca.SX(0))
-        x[i] = (y[i] - rest) / low[i][i]
-    return ca.vertcat(*x)
-
-
 def _plant(
     machine: PlantModel,
     drive: _Drive,
@@ -136,7 +117,7 @@ def _plant(
         c = drive.factor(driving)
         lhs = inertia + ca.diag(c * m * jacobian**2)
         rhs = c * drive.ratio * torque * jacobian - c * m * jacobian * curvature * qd**2 - bias
-        qdd = _spd_solve(lhs, rhs)
+        qdd = ca.solve(lhs, rhs)
         rod = jacobian * qdd + curvature * qd**2
         force = c * (drive.ratio * torque - m * rod)
         driving = force * rate >= 0
