@@ -316,6 +316,8 @@ def _edited(tmp_path, old: str, new: str):
             "kind: pneumatic",
             "cylinders.boom.kind: unknown actuator kind 'pneumatic'",
         ),
+        ("kind: electric", "kind: [1, 2]", "cylinders.boom.kind: unknown actuator kind [1, 2]"),
+        ("kind: electric", "kind: {a: 1}", "cylinders.boom.kind: unknown actuator kind {'a': 1}"),
         (
             "min_length: {value: 0.905",
             "min_length: {value: 0.105",

@@ -564,7 +564,7 @@ def _kinds(raw: dict[str, Any]) -> tuple[dict[str, Any], dict[str, str]]:
         if not isinstance(actuator, dict):
             continue
         kind = actuator.get("kind", "hydraulic")
-        if kind not in ACTUATOR_KINDS:
+        if not isinstance(kind, str) or kind not in ACTUATOR_KINDS:  # a list is no key
             raise ParameterError(
                 f"cylinders.{short(name, quote=False)}.kind: unknown actuator kind "
                 f"{short(kind)} (one of {', '.join(ACTUATOR_KINDS)})"
