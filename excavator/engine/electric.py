@@ -18,8 +18,7 @@ step's later stages of RK4.
 from __future__ import annotations
 
 import hashlib
-from dataclasses import dataclass
-from functools import partial
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -32,6 +31,8 @@ from excavator.engine import symbolic
 from excavator.engine.engine import (
     CHUNK,
     PlantModel,
+    _Call,
+    _padded,
     machine_numbers,
     structure_key,
     symbolic_plant,
@@ -160,13 +161,23 @@ def _step(machine: PlantModel) -> Any:
     return step.mapaccum(NAME, CHUNK, [0], [0])
 
 
+OUTPUTS = (8, 4, 4, 4, 4, 4, 4)
+"""Columns of the rollout's outputs, per step (module docstring)."""
+
+
 @dataclass(frozen=True)
 class ElectricEngine:
-    """The electric rollout of one machine (its numbers bound), compiled or not."""
+    """The electric rollout of one machine (its numbers bound), compiled or not, and one
+    reusable call of it through its buffer (``excavator.engine.engine._Call``)."""
 
     function: Any
     numbers: np.ndarray
     compiled: bool
+    call: _Call = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        outputs = [np.empty((CHUNK, k)) for k in OUTPUTS]
+        object.__setattr__(self, "call", _Call(self.function, outputs))
 
 
 def build_electric_engine(
@@ -209,7 +220,9 @@ def step_chunk(
     n = min(CHUNK, len(reference.q) - first)
     rows = [np.asarray(a[first : first + n]) for a in (reference.q, reference.qd, reference.qdd)]
     rows += [np.asarray(a[first : first + n]).reshape(n, -1) for a in loads]
-    padded = [np.vstack([r, np.repeat(r[-1:], CHUNK - n, axis=0)]).T for r in rows]
-    call = partial(engine.function, x, *padded)
-    outputs = call(gains[0], gains[1], reference.dt, drive, engine.numbers)
-    return tuple(np.asarray(o)[:, :n].T for o in outputs)
+    padded = [_padded(r) for r in rows]
+    padded[-2:] = [p[:, 0] for p in padded[-2:]]  # the payloads: one number per step
+    shared = [np.full(CHUNK, v) for v in (*gains, reference.dt)]
+    numbers = [np.repeat(v[None], CHUNK, axis=0) for v in (drive, engine.numbers)]
+    engine.call(x, *padded, *shared, *numbers)
+    return tuple(out[:n].copy() for out in engine.call.outputs)
