@@ -79,6 +79,7 @@ class Command:
 ROOMS = (
     ("the motion", "excavator.cli.motion"),
     ("actuation", "excavator.cli.actuators"),
+    ("planning", "excavator.cli.planning"),
     ("the machine", "excavator.cli.machine"),
     ("limits", "excavator.cli.limits"),
     ("digging", "excavator.cli.digging"),
