@@ -312,8 +312,10 @@ def opened(x: np.ndarray, width: int) -> np.ndarray:
     move stays a few mm from its path instead of 13 mm, for about 1 % of its time."""
     from scipy.ndimage import maximum_filter1d, minimum_filter1d
 
-    if width < 2:
+    if width < 3:
         return x
+    if width % 2 == 0:
+        raise ValueError("the window of an opening is centred: an odd width")
     finite = np.where(np.isfinite(x), x, np.finfo(float).max)
     low = minimum_filter1d(finite, width, mode="nearest")
     return np.where(np.isfinite(x), maximum_filter1d(low, width, mode="nearest"), np.inf)
@@ -327,7 +329,7 @@ def _constraint(rows: _Rows) -> Any:
     half = (rows.high - rows.low) / 2
     mid = (rows.high + rows.low) / 2
     k = rows.a.shape[1]
-    width = round(OPENING * len(rows.a))
+    width = 2 * round(OPENING * len(rows.a) / 2) + 1  # odd: a window centred on each point
     top = opened(rows.x_max.min(axis=1, initial=np.inf), width)
     x = np.column_stack([np.zeros(len(rows.a)), top])
     params = (
