@@ -88,7 +88,7 @@ def test_the_file_rates_are_used_not_re_splined(retimed, capsys):
 
 
 def _uniform_ok(params, model, period: float) -> bool:
-    ref = move_reference(params, 1e-3, int(round(period / 1e-3)), 0, period)
+    ref = move_reference(params, 1e-3, round(period / 1e-3), 0, period)
     op = analyse(model, np.zeros(len(ref.q)), ref.q, ref.qd, ref.qdd)
     return max(_use(params, ref.q, ref.qd, op.force).values()) <= MARGIN
 

@@ -179,4 +179,262 @@ RETIME = Command(
     machine=True,
 )
 
-COMMANDS = (RETIME,)
+
+def _optimise_arguments(parser: argparse.ArgumentParser) -> None:
+    _common(parser)
+    parser.add_argument(
+        "--objective",
+        choices=("time", "energy", "weighted"),
+        default="time",
+        help="least time (default), least energy at --duration, or energy + --weight x time",
+    )
+    parser.add_argument(
+        "--duration",
+        metavar="S",
+        type=options.number(lambda x: 0.2 <= x <= 120, "a duration from 0.2 to 120 s"),
+        help="the motion's duration, for --objective energy (and the straight motion's)",
+    )
+    parser.add_argument(
+        "--weight",
+        metavar="J/S",
+        type=options.number(lambda x: 0 <= x <= 1e7, "a weight from 0 to 1e7 J per s"),
+        default=1000.0,
+        help="joules one second of duration is worth, for --objective weighted (default 1000)",
+    )
+    pair = options.numbers(2, options.number(lambda x: abs(x) <= 100, "m"), "two numbers X,Y")
+    parser.add_argument(
+        "--dig",
+        metavar="X,Y",
+        type=pair,
+        help="the teeth at the dig pose, bucket full and curled, m in frame I (default: 1.9 m "
+        "out and 0.15 m above the ground)",
+    )
+    parser.add_argument(
+        "--truck-distance",
+        metavar="M",
+        type=options.number(lambda x: 0 < x <= 20, "a distance in m, above 0"),
+        default=2.2,
+        help="the truck's side from the swing axis (default 2.2 m)",
+    )
+    parser.add_argument(
+        "--truck-height",
+        metavar="M",
+        type=options.number(lambda x: 0 < x <= 10, "a height in m, above 0"),
+        default=1.0,
+        help="the truck's side above the ground (default 1.0 m)",
+    )
+    parser.add_argument(
+        "--truck-angle",
+        metavar="DEG",
+        type=options.number(lambda x: abs(x) <= 180, "an angle in degrees"),
+        default=45.0,
+        help="the swing angle that faces the truck (default 45 deg)",
+    )
+    parser.add_argument(
+        "--intervals",
+        metavar="N",
+        type=options.whole(4, MAX_INTERVALS),
+        default=40,
+        help=f"collocation intervals (default 40; at most {MAX_INTERVALS})",
+    )
+    parser.add_argument(
+        "--max-iter",
+        metavar="N",
+        type=options.whole(1, 10_000),
+        default=500,
+        help="IPOPT's iteration limit (default 500)",
+    )
+    parser.add_argument(
+        "--pareto",
+        metavar="N",
+        type=options.whole(2, MAX_PARETO),
+        help=f"the least energy at N durations from the least time to 2.5 times it (at most "
+        f"{MAX_PARETO})",
+    )
+    parser.add_argument("--plot", metavar="FILE.png", type=Path, help="with --pareto: its plot")
+    options.output(parser)
+
+
+MAX_INTERVALS = 400
+"""Most collocation intervals (``excavator.analysis.optimal.MAX_INTERVALS``)."""
+MAX_PARETO = 20
+"""Most durations of a Pareto front."""
+
+
+def _problem(args: argparse.Namespace, model: ExcavatorModel, drive: Any) -> Any:
+    """The Problem the options ask for: the dig pose to the dump pose over the truck."""
+    import math
+
+    from excavator.analysis.optimal import Problem, Truck, arm_pose
+
+    whole = model.params.whole_machine
+    if whole is None:
+        raise ExcavatorError(
+            f"{model.params.path.name}: optimise needs the whole_machine section (the ground "
+            "under the machine)"
+        )
+    ground = -float(whole["swing_pin"][1])
+    angle = math.radians(args.truck_angle)
+    truck = Truck(args.truck_distance, args.truck_height, angle)
+    dig = args.dig or (1.9, ground + 0.15)
+    if dig[1] < ground:
+        raise ExcavatorError(f"--dig {dig[0]:g},{dig[1]:g}: the teeth are below the ground")
+    dump = (args.truck_distance + 0.4, ground + args.truck_height + 0.4)
+    start = arm_pose(model.params, dig, math.radians(-190.0), 0.0, "--dig")
+    end = arm_pose(model.params, dump, math.radians(-50.0), angle, "the dump pose over the truck")
+    if args.objective == "energy" and args.duration is None and args.pareto is None:
+        raise ExcavatorError("--objective energy needs --duration S")
+    return Problem(
+        start,
+        end,
+        model.payload_mass,
+        ground,
+        truck,
+        args.objective,
+        args.duration if args.objective == "energy" else None,
+        args.weight,
+        args.intervals,
+        args.margin,
+        drive,
+        args.max_iter,
+        None if args.pump_flow is None else args.pump_flow / 60e3,
+    )
+
+
+def optimise(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    need_extra("casadi", "plan", "optimise")
+    from dataclasses import replace
+
+    from excavator.analysis import optimal
+    from excavator.budget import time_budget
+
+    drive, model = drive_and_model(args, machine_model(args))
+    problem = _problem(args, model, drive)
+    solves = 1 + (args.pareto or 0)
+    estimate = solves * optimal.estimated_seconds(problem)
+    if estimate > time_budget():
+        raise ExcavatorError(
+            f"optimise: {solves} solves of up to {args.max_iter} iterations on "
+            f"{args.intervals} intervals could take {estimate:.0f} s, over the time budget "
+            f"of {time_budget():.0f} s (use fewer --intervals or --max-iter)"
+        )
+    if args.plot is not None and args.pareto is None:
+        raise ExcavatorError("--plot draws a Pareto front: it needs --pareto N")
+    if args.pareto is not None:
+        return _pareto(args, outputs, model, replace(problem, objective="time"))
+    solution = optimal.solve(model, problem)
+    lines = _solution_lines(model, problem, solution)
+    if problem.drive is None:
+        lines.append(_checked(model, solution))
+    _write_motion(outputs, args, solution)
+    print("\n".join(lines), file=sys.stdout if args.output is not None else sys.stderr)
+    return ()
+
+
+def _solution_lines(model: ExcavatorModel, problem: Any, solution: Any) -> list[str]:
+    from excavator.analysis.optimal import motion_energy, straight_motion
+
+    kind = "its hydraulic circuit" if problem.drive is None else "electric actuators"
+    source = "pump shaft" if problem.drive is None else "battery"
+    straight = straight_motion(problem, solution.duration, 10 * problem.intervals + 1)
+    plain = motion_energy(model, problem, *straight)
+    binding = [name for name, use in solution.use.items() if use >= 0.995]
+    return [
+        f"# optimal ({problem.objective}): dig to dump on {model.params.path.name}, {kind}, "
+        f"payload {problem.payload:.1f} kg, margin {problem.margin:g}",
+        f"duration {solution.duration:.3f} s, energy from the {source} {solution.energy:.0f} J",
+        f"a straight joint-space motion of the same duration: {plain:.0f} J "
+        f"({100 * (plain - solution.energy) / plain:+.1f} % more)",
+        f"IPOPT: {solution.iterations} iterations in {solution.seconds:.2f} s on "
+        f"{problem.intervals} intervals",
+        "binding: " + (", ".join(binding) if binding else "none"),
+    ]
+
+
+def _checked(model: ExcavatorModel, solution: Any) -> str:
+    """The optimum tracked on the hydraulic circuit, held 0.5 s at its end: point 3's
+    distance from the dump pose then."""
+    import numpy as np
+
+    from excavator.analysis.actuation import hydraulic_simulation
+    from excavator.analysis.simulation import Reference
+    from excavator.kinematics.frames import link_poses
+
+    t, q, qd, qdd = _sampled(solution, 1e-3, hold=0.5)
+    reference = Reference(1e-3, q, qd, qdd)
+    sim = hydraulic_simulation(model, 1e-3, t[-1], reference=reference)
+    reached = link_poses(model.params, sim.run.states[-1:, :4])["bucket"][1][0]
+    goal = link_poses(model.params, q[-1:])["bucket"][1][0]
+    return (
+        "tracked on the hydraulic circuit: point 3 ends "
+        f"{1e3 * float(np.linalg.norm(reached - goal)):.1f} mm from the dump pose"
+    )
+
+
+def _sampled(solution: Any, dt: float, hold: float = 0.0) -> tuple[Any, ...]:
+    """The optimum every ``dt`` s by the cubic Hermite of its nodes (the collocation's own
+    interpolant), held at rest ``hold`` s past its end."""
+    import numpy as np
+    from scipy.interpolate import CubicHermiteSpline
+
+    spline = CubicHermiteSpline(solution.t, solution.q, solution.qd, axis=0)
+    t = np.arange(round((solution.duration + hold) / dt) + 1) * dt
+    inside = np.minimum(t, solution.duration)
+    moving = (t <= solution.duration)[:, None]
+    return t, spline(inside), spline(inside, 1) * moving, spline(inside, 2) * moving
+
+
+def _write_motion(outputs: Outputs, args: argparse.Namespace, solution: Any) -> None:
+    import numpy as np
+
+    t, q, qd, qdd = _sampled(solution, 1e-3)
+    stream = outputs.open(args.output)
+    names = [f"{n}{k}" for n in ("q", "qd", "qdd") for k in range(1, 5)]
+    stream.write(",".join(["t", *names]) + "\n")
+    np.savetxt(stream, np.column_stack([t, q, qd, qdd]), delimiter=",", fmt="%.12g")
+
+
+def _pareto(
+    args: argparse.Namespace, outputs: Outputs, model: ExcavatorModel, problem: Any
+) -> Failures:
+    """The least time, then the least energy at each of --pareto durations up to 2.5 times
+    it: a table of duration against energy, and its plot."""
+    from dataclasses import replace
+
+    import numpy as np
+
+    from excavator.analysis.optimal import solve
+
+    fastest = solve(model, problem)
+    rows = [(fastest.duration, fastest.energy, fastest.seconds)]
+    for duration in np.linspace(fastest.duration, 2.5 * fastest.duration, args.pareto)[1:]:
+        at = solve(model, replace(problem, objective="energy", duration=float(duration)))
+        rows.append((at.duration, at.energy, at.seconds))
+    text = "duration [s],energy [J],solve [s]\n" + "".join(
+        f"{d:.4f},{e:.1f},{s:.2f}\n" for d, e, s in rows
+    )
+    outputs.open(args.output).write(text)
+    if args.plot is not None:
+        need_extra("matplotlib", "plot", "--plot")
+        from excavator.io.plots import plot_pareto
+
+        plot_pareto(np.array(rows)[:, :2], model.params.path.name, outputs.open_binary(args.plot))
+    return ()
+
+
+OPTIMISE = Command(
+    "optimise",
+    "an optimal dig-to-dump motion over a truck's side: least time, energy or both "
+    "(needs the [plan] extra)",
+    _optimise_arguments,
+    optimise,
+    (
+        "excavator optimise --intervals 20 --output optimal.csv",
+        "excavator optimise --objective energy --duration 4 --output cheapest.csv",
+        "excavator optimise --pareto 6 --intervals 30 --plot pareto.png",
+        "excavator optimise --actuation electric --objective weighted --weight 500",
+    ),
+    machine=True,
+)
+
+COMMANDS = (RETIME, OPTIMISE)

@@ -102,10 +102,9 @@ def inverse_dynamics(
     return ca.vertcat(*tau)
 
 
-def point_velocity(chain: Chain, tip: Tip, q: SX, qd: SX) -> SX:
-    """The velocity (m/s) of the point ``tip.lever`` on body ``tip.body``, in the frame the
-    force at ``tip`` is given in (``world_from_input`` undone): the sum over its joints of
-    qd_i a_i x (p - o_i), a_i the joint's axis and o_i its origin, in the chain's world."""
+def _joints(chain: Chain, tip: Tip, q: SX) -> tuple[list[tuple[SX, SX]], SX]:
+    """Each joint's axis and origin up to ``tip.body``, and the point ``tip.lever`` on it,
+    in the chain's world."""
     rotation, position = ca.SX.eye(3), ca.SX.zeros(3)
     joints = []
     for i in range(tip.body + 1):
@@ -113,7 +112,21 @@ def point_velocity(chain: Chain, tip: Tip, q: SX, qd: SX) -> SX:
         rotation = rotation @ ca.SX(chain.rotations[i])
         joints.append((rotation @ ca.SX(chain.axes[i]), position))
         rotation = rotation @ _rotation(chain.axes[i], q[i])
-    point = position + rotation @ ca.SX(tip.lever)
+    return joints, position + rotation @ ca.SX(tip.lever)
+
+
+def point_position(chain: Chain, tip: Tip, q: SX) -> SX:
+    """The position (m) of the point ``tip.lever`` on body ``tip.body``, in the frame the
+    force at ``tip`` is given in (frame I for the tooth tip), from the chain's origin."""
+    _, point = _joints(chain, tip, q)
+    return ca.SX(tip.world_from_input).T @ point
+
+
+def point_velocity(chain: Chain, tip: Tip, q: SX, qd: SX) -> SX:
+    """The velocity (m/s) of the point ``tip.lever`` on body ``tip.body``, in the frame the
+    force at ``tip`` is given in (``world_from_input`` undone): the sum over its joints of
+    qd_i a_i x (p - o_i), a_i the joint's axis and o_i its origin, in the chain's world."""
+    joints, point = _joints(chain, tip, q)
     velocity = ca.SX.zeros(3)
     for i, (axis, origin) in enumerate(joints):
         velocity = velocity + qd[i] * ca.cross(axis, point - origin)

@@ -30,6 +30,7 @@ __all__ = [
     "plot_cycle",
     "plot_envelope",
     "plot_hydraulic",
+    "plot_pareto",
     "plot_stability",
     "plot_weighing",
 ]
@@ -222,6 +223,21 @@ def plot_weighing(report: dict[str, Any], target: Target) -> Target:
     )
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
+    return _save(fig, target)
+
+
+def plot_pareto(front: np.ndarray, machine: str, target: Target) -> Target:
+    """The least energy (kJ) against the duration (s) of the optimal dig-to-dump motions
+    ``front`` (N, 2), as a PNG: each solve a point, joined in order."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    ax.plot(front[:, 0], front[:, 1] / 1e3, "o-", ms=4)
+    ax.set(
+        xlabel="cycle time, dig to dump [s]",
+        ylabel="least energy [kJ]",
+        title=f"Energy against time, {machine}",
+    )
+    ax.grid(alpha=0.3)
     return _save(fig, target)
 
 
