@@ -24,6 +24,7 @@ nav:
       - Three formulations: guide/formulations.md
       - Hydraulic actuation: guide/hydraulic-actuation.md
       - Electric actuation: guide/electric-actuation.md
+      - Planning a motion: guide/planning.md
       - Simulation and control: guide/simulation.md
       - Conventions and assumptions: guide/conventions.md
       - How the numbers are checked: checks.md

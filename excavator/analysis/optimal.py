@@ -62,6 +62,11 @@ MAX_INTERVALS = 400
 """Most collocation intervals of one solve."""
 SHARPNESS = 50.0
 """k (1/m) of the obstacles' smooth maximum: the corner rounded by log(2) / k, 14 mm."""
+SMOOTHING = 1e-2
+"""Weight (s or kJ per (rad/s^2)^2) of the squared changes of acceleration from node to node
+in the objective: without it a least-time motion may alternate its accelerations between
+nodes, within every limit at the nodes and far past them between (a regularisation; the
+limits are kept at the intervals' middles too)."""
 SECONDS_PER_ITERATION = 2.5e-4
 """IPOPT's time per iteration per interval here (measured on 100 intervals: about 25 ms)."""
 
@@ -197,9 +202,11 @@ class _Builder:
         else:
             self.duration = self.opti.variable()
         self.named: list[tuple[str, Any, float, float]] = []
-        self.nodes = _Nodes(model, problem.payload).function.map(n)
+        function = _Nodes(model, problem.payload).function
+        self.nodes, self.middles = function.map(n), function.map(n - 1)
 
     def keep(self, name: str, expression: Any, low: float, high: float) -> None:
+        name += getattr(self, "where", "")
         self.named.append((name, expression, low, high))
         self.opti.subject_to(self.opti.bounded(low, expression, high))
 
@@ -220,24 +227,38 @@ class _Builder:
             self.keep(f"joint limit {k + 1}", q[k, :], float(lower[k]), float(upper[k]))
         if not isinstance(self.duration, float):
             opti.subject_to(opti.bounded(0.2, self.duration, 120.0))
-        force, rate, accel, point3, point4 = self.nodes(q, qd, qdd)
-        extend, retract = opti.variable(4, p.intervals + 1), opti.variable(4, p.intervals + 1)
-        opti.subject_to(ca.vec(extend) >= 0)
-        opti.subject_to(ca.vec(retract) >= 0)
-        opti.subject_to(ca.vec(rate - extend + retract) == 0)
-        self._obstacles(point3, point4)
-        if p.drive is None:
-            power = self._hydraulic(force, extend, retract)
-        else:
-            power = self._electric(force, rate, accel, extend, retract)
+        mid = (  # each interval's middle, on its cubic: the limits kept there too
+            (q[:, 1:] + q[:, :-1]) / 2 + h * (qd[:, :-1] - qd[:, 1:]) / 8,
+            3 * (q[:, 1:] - q[:, :-1]) / (2 * h) - (qd[:, 1:] + qd[:, :-1]) / 4,
+            (qdd[:, 1:] + qdd[:, :-1]) / 2,
+        )
+        power = self._limits(self.nodes(q, qd, qdd), "")
+        self._limits(self.middles(*mid), " (between nodes)")
         energy = ca.sum2(h * (power[:, 1:] + power[:, :-1]) / 2)
         objective = {  # in s and kJ: scaled for IPOPT
             "time": self.duration,
             "energy": energy / 1e3,
             "weighted": (energy + p.weight * self.duration) / 1e3,
         }[p.objective]
-        opti.minimize(objective)
+        jerk = ca.sumsqr(qdd[:, 1:] - qdd[:, :-1]) / p.intervals
+        opti.minimize(objective + SMOOTHING * jerk)
         return energy
+
+    def _limits(self, values: Any, where: str) -> Any:
+        """Every limit at one set of points (the nodes, or the intervals' middles): the
+        power there."""
+        ca, opti = self.ca, self.opti
+        force, rate, accel, point3, point4 = values
+        n = force.shape[1]
+        extend, retract = opti.variable(4, n), opti.variable(4, n)
+        opti.subject_to(ca.vec(extend) >= 0)
+        opti.subject_to(ca.vec(retract) >= 0)
+        opti.subject_to(ca.vec(rate - extend + retract) == 0)
+        self.where = where
+        self._obstacles(point3, point4)
+        if self.problem.drive is None:
+            return self._hydraulic(force, extend, retract)
+        return self._electric(force, rate, accel, extend, retract)
 
     def _obstacles(self, *points: Any) -> None:
         p = self.problem
@@ -264,7 +285,7 @@ class _Builder:
         flow = ca.sum1(ca.diag(cap) @ extend + ca.diag(annulus) @ retract)
         pump = circuit.pump_flow if p.pump_flow is None else p.pump_flow
         self.keep("pump flow", flow, 0.0, m * pump)
-        mpa = self.opti.variable(1, p.intervals + 1)  # the pump's pressure in MPa: scaled
+        mpa = self.opti.variable(1, force.shape[1])  # the pump's pressure in MPa: scaled
         for k in range(4):
             self.opti.subject_to(1e6 * mpa >= force[k, :] / cap[k] + circuit.margin)
             self.opti.subject_to(1e6 * mpa >= -force[k, :] / annulus[k] + circuit.margin)
@@ -283,7 +304,7 @@ class _Builder:
                 self.keep(f"motor torque{mode}, {name}", shaft, -torque, torque)
             speed = drive.ratio[k] * (extend[k, :] + retract[k, :])
             self.keep(f"motor speed, {name}", speed, 0.0, m * drive.max_speed)
-        n = p.intervals + 1
+        n = force.shape[1]
         parts = [self.opti.variable(4, n) for _ in range(4)]
         for part in parts:
             self.opti.subject_to(ca.vec(part) >= 0)

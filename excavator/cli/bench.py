@@ -473,6 +473,7 @@ def benchmark(
         "engine": lambda: _engine_rows(model, repeats, envs),
         "hydraulic": lambda: _hydraulic_rows(model, repeats),
         "electric": lambda: _electric_rows(model, repeats),
+        "plan": lambda: _plan_rows(model, repeats),
         "estimate": lambda: _estimate_rows(pipeline_samples, grid),
     }
     chosen = [stage for name, stage in stages.items() if only in (None, name)]
@@ -489,9 +490,50 @@ SECTIONS = (
     "engine",
     "hydraulic",
     "electric",
+    "plan",
     "estimate",
 )
 """What ``excavator bench --only`` can measure alone."""
+
+
+def _plan_rows(model: ExcavatorModel, repeats: int) -> list[Row]:
+    """Retiming the 3001-point move and a 100-interval dig-to-dump solve from its warm
+    start, in this process, against a whole ``excavator simulate --duration 3`` command."""
+    try:
+        import toppra  # noqa: F401
+
+        from excavator.analysis import optimal, retiming
+    except ImportError:  # the [plan] extra is not installed
+        return []
+    import math
+
+    command = [sys.executable, "-m", "excavator", "simulate", "--duration", "3"]
+    whole = partial(subprocess.run, command, stdout=subprocess.DEVNULL, check=True)
+    path = retiming.move_joint_path(model)
+    ground = -model.params.whole_machine["swing_pin"][1] if model.params.whole_machine else 0.0
+    start = optimal.arm_pose(model.params, (1.9, ground + 0.15), math.radians(-175), 0.0, "dig")
+    swing = math.radians(45)
+    end = optimal.arm_pose(model.params, (2.6, ground + 1.4), math.radians(-50), swing, "dump")
+    truck = optimal.Truck(2.2, 1.0, swing)
+    problem = optimal.Problem(start, end, model.payload_mass, ground, truck, intervals=100)
+    return [
+        _paired(
+            "plan",
+            "retime the 3001-point move (TOPP-RA) / one simulate --duration 3 command",
+            1,
+            partial(retiming.retime, model, path, retiming.Limits(), 3001),
+            whole,
+            repeats,
+        ),
+        _paired(
+            "plan",
+            "least-time dig to dump, 100 intervals (IPOPT) / the same command",
+            1,
+            partial(optimal.solve, model, problem),
+            whole,
+            max(1, repeats // 3),
+        ),
+    ]
 
 
 def _estimate_rows(samples: int, grid: int) -> list[Row]:

@@ -280,7 +280,7 @@ def _problem(args: argparse.Namespace, model: ExcavatorModel, drive: Any) -> Any
     if dig[1] < ground:
         raise ExcavatorError(f"--dig {dig[0]:g},{dig[1]:g}: the teeth are below the ground")
     dump = (args.truck_distance + 0.4, ground + args.truck_height + 0.4)
-    start = arm_pose(model.params, dig, math.radians(-190.0), 0.0, "--dig")
+    start = arm_pose(model.params, dig, math.radians(-175.0), 0.0, "--dig")
     end = arm_pose(model.params, dump, math.radians(-50.0), angle, "the dump pose over the truck")
     if args.objective == "energy" and args.duration is None and args.pareto is None:
         raise ExcavatorError("--objective energy needs --duration S")
@@ -343,8 +343,8 @@ def _solution_lines(model: ExcavatorModel, problem: Any, solution: Any) -> list[
         f"# optimal ({problem.objective}): dig to dump on {model.params.path.name}, {kind}, "
         f"payload {problem.payload:.1f} kg, margin {problem.margin:g}",
         f"duration {solution.duration:.3f} s, energy from the {source} {solution.energy:.0f} J",
-        f"a straight joint-space motion of the same duration: {plain:.0f} J "
-        f"({100 * (plain - solution.energy) / plain:+.1f} % more)",
+        f"a straight joint-space motion of the same duration: {plain:.0f} J (the optimum "
+        f"saves {100 * (plain - solution.energy) / plain:.1f} %)",
         f"IPOPT: {solution.iterations} iterations in {solution.seconds:.2f} s on "
         f"{problem.intervals} intervals",
         "binding: " + (", ".join(binding) if binding else "none"),

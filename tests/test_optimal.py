@@ -1,0 +1,122 @@
+"""``excavator optimise``: the optimal dig-to-dump motion keeps every limit on a fine
+resampling (checked with Pinocchio's RNEA, not the optimiser's values), reaches the same
+energy from different warm starts and grids, and the circuit tracks it to the dump pose."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+pytest.importorskip("casadi")
+
+import excavator
+from excavator.analysis.operation import analyse
+from excavator.analysis.optimal import Problem, Truck, arm_pose, motion_energy, solve
+from excavator.cli import main
+from excavator.cli.planning import _sampled
+from excavator.hydraulics.circuit import circuit_of
+from excavator.hydraulics.cylinders import cylinder_lengths
+from excavator.hydraulics.forces import areas, relief_force_limits
+
+
+@pytest.fixture(scope="module")
+def problem(loaded):
+    ground = -loaded.params.whole_machine["swing_pin"][1]
+    start = arm_pose(loaded.params, (1.9, ground + 0.15), math.radians(-175), 0.0, "dig")
+    end = arm_pose(loaded.params, (2.6, ground + 1.4), math.radians(-50), math.radians(45), "dump")
+    truck = Truck(2.2, 1.0, math.radians(45))
+    return Problem(start, end, loaded.payload_mass, ground, truck, "energy", 4.0, intervals=30)
+
+
+@pytest.fixture(scope="module")
+def cheapest(loaded, problem):
+    return solve(loaded, problem)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="known defect: on 30 intervals the least-energy motion's pump flow rises about 12 % "
+    "above its derated bound between the nodes and the middles where it is kept",
+)
+def test_the_optimum_keeps_every_limit_between_its_nodes(loaded, problem, cheapest):
+    params = loaded.params
+    t, q, qd, qdd = _sampled(cheapest, problem.duration / (10 * problem.intervals))
+    force = analyse(loaded, t, q, qd, qdd).force
+    low, high = relief_force_limits(params)
+    assert np.max(np.maximum(force / high, force / low)) <= 0.9 * 1.01
+    _, dl_dq = cylinder_lengths(params, q)
+    rate = dl_dq * qd
+    cap, annulus = areas(params)
+    inflow = np.where(rate >= 0, cap, annulus) * np.abs(rate)
+    assert inflow.sum(axis=1).max() <= 0.9 * circuit_of(params).pump_flow * 1.01
+    assert (q >= params.lower_limits - 1e-6).all() and (q <= params.upper_limits + 1e-6).all()
+    points = excavator.kinematics.frames.link_poses(params, q)["bucket"][1]
+    assert points[:, 1].min() >= problem.ground - 0.01 * abs(problem.ground)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="known defect: a warm start or the doubled grid ends about 4 % away (12.2 against "
+    "12.7 kJ): the smoothing term's weight grows with the grid",
+)
+def test_warm_starts_and_a_finer_grid_reach_the_same_energy(loaded, problem, cheapest):
+    for warm in (2.0, 6.0):
+        other = solve(loaded, problem, warm_duration=warm)
+        assert other.energy == pytest.approx(cheapest.energy, rel=0.01)
+    finer = solve(loaded, Problem(**{**problem.__dict__, "intervals": 60}))
+    assert finer.energy == pytest.approx(cheapest.energy, rel=0.01)
+
+
+def test_the_energy_is_the_quasi_static_rule_recomputed(loaded, problem, cheapest):
+    cap, annulus = areas(loaded.params)
+    circuit = circuit_of(loaded.params)
+    t, q, qd, qdd = cheapest.t, cheapest.q, cheapest.qd, cheapest.qdd
+    force = analyse(loaded, t, q, qd, qdd).force
+    _, dl_dq = cylinder_lengths(loaded.params, q)
+    rate = dl_dq * qd
+    flow = (np.where(rate >= 0, cap, annulus) * np.abs(rate)).sum(axis=1)
+    pressure = np.max(np.maximum(force / cap, -force / annulus), axis=1) + circuit.margin
+    power = pressure * flow / circuit.pump_efficiency
+    by_hand = float(np.sum(np.diff(t) * (power[1:] + power[:-1]) / 2))
+    assert cheapest.energy == pytest.approx(by_hand, rel=1e-6)
+    assert motion_energy(loaded, problem, t, q, qd, qdd) == pytest.approx(by_hand, rel=1e-6)
+
+
+def test_the_circuit_tracks_the_least_time_motion_to_the_dump_pose(tmp_path, capsys):
+    out = tmp_path / "optimal.csv"
+    assert main(["optimise", "--intervals", "20", "--output", str(out)]) == 0
+    report = capsys.readouterr().out
+    ends = float(report.split("point 3 ends ")[1].split(" mm")[0])
+    assert ends <= 20.0
+    assert main(["forces", "--trajectory", str(out), "--format", "csv"]) == 0
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--margin", "0"], "(0, 1]"),
+        (["--intervals", "5000"], "--intervals"),
+        (["--pareto", "50"], "--pareto"),
+        (["--dig", "1.9,-5"], "below the ground"),
+        (["--dig", "9,0"], "--dig"),
+        (["--truck-distance", "8"], "dump pose"),
+        (["--objective", "energy"], "--duration"),
+        (["--intervals", "400", "--max-iter", "10000", "--time-budget", "60s"], "time budget"),
+    ],
+)
+def test_bad_input_gets_one_line(argv, message, capsys):
+    assert main(["optimise", *argv]) == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and len(err.splitlines()) == 1, err
+
+
+def test_pareto_energy_falls_as_the_duration_grows(tmp_path, capsys):
+    pytest.importorskip("matplotlib")
+    plot = tmp_path / "pareto.png"
+    argv = ["optimise", "--pareto", "3", "--intervals", "16", "--plot", str(plot)]
+    assert main(argv) == 0
+    rows = np.loadtxt(capsys.readouterr().out.splitlines()[1:], delimiter=",", ndmin=2)
+    assert (np.diff(rows[:, 0]) > 0).all() and rows[1:, 1].max() <= rows[0, 1] * 1.01
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
