@@ -87,9 +87,9 @@ _RATES = tuple(f"qd{k}" for k in range(1, 5)) + tuple(f"qdd{k}" for k in range(1
 RATE_TOLERANCE = 0.05
 """How far a file's rates may stray from its positions, as a share of each joint's largest
 speed and acceleration in the file: over each interval of h, the trapezoid
-h (qd_i + qd_i+1) / 2 is within h times 1 % of the largest speed (plus h^2 times the largest
+h (qd_i + qd_i+1) / 2 is within h times 5 % of the largest speed (plus h^2 times the largest
 |qdd| / 4 and 1e-9 rad) of the change in q, and the mean acceleration (qd_i+1 - qd_i) / h
-is within the two rows' accelerations, widened by 1 % of the largest (plus 1e-6 rad/s^2):
+is within the two rows' accelerations, widened by 5 % of the largest (plus 1e-6 rad/s^2):
 a jump in acceleration between rows is allowed, rates of other positions are not."""
 
 
