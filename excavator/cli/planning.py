@@ -173,7 +173,6 @@ RETIME = Command(
     (
         "excavator retime --grid 301 --output retimed.csv",
         "excavator simulate --actuation hydraulic --trajectory retimed.csv",
-        "excavator retime --pump-flow 80 --output faster.csv",
         "excavator retime --actuation electric --machine exact --output exact.csv",
     ),
     machine=True,
@@ -431,7 +430,6 @@ OPTIMISE = Command(
     (
         "excavator optimise --intervals 20 --output optimal.csv",
         "excavator optimise --objective energy --duration 4 --output cheapest.csv",
-        "excavator optimise --pareto 6 --intervals 30 --plot pareto.png",
         "excavator optimise --actuation electric --objective weighted --weight 500",
     ),
     machine=True,
