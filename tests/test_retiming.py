@@ -211,3 +211,11 @@ def test_an_opening_never_rises_above_its_bound_and_is_idempotent(x, width):
     once = opened(x, width)
     assert (once <= x).all()
     np.testing.assert_array_equal(opened(once, width), once)
+
+
+def test_the_command_lines_caps_are_the_planners_own():
+    from excavator.analysis import optimal, retiming
+    from excavator.cli import planning
+
+    assert planning.MAX_GRID == retiming.MAX_GRID
+    assert planning.MAX_INTERVALS == optimal.MAX_INTERVALS

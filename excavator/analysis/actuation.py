@@ -33,6 +33,7 @@ from excavator.hydraulics.cylinders import cylinder_lengths
 from excavator.kinematics.frames import link_poses
 from excavator.kinematics.path import MOVE_PERIOD
 from excavator.machine.csv_files import read_table
+from excavator.machine.parameters import require_circuit
 
 __all__ = [
     "BYTES_PER_STEP",
@@ -123,11 +124,7 @@ def hydraulic_simulation(
     force is a soil's resistance of at most that force, which holds the teeth back where
     they stall (``excavator.engine.actuation``); ``substeps``, the integration steps per
     control step. Raises ExcavatorError without a ``hydraulics`` section."""
-    if model.params.hydraulics is None:
-        raise ExcavatorError(
-            f"{model.params.path}: hydraulics: missing section, which --actuation hydraulic "
-            "needs (the shipped mini_excavator.yaml has one to copy)"
-        )
+    require_circuit(model.params, "--actuation hydraulic")
     steps = max(1, round(duration / dt))
     require(steps * BYTES_PER_STEP, f"a hydraulic simulation of {steps} steps")
     if reference is None:

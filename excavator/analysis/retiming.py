@@ -42,7 +42,7 @@ from excavator.electric.drive import Drive
 from excavator.errors import ExcavatorError, SampleError
 from excavator.frozen import Frozen
 from excavator.hydraulics.circuit import circuit_of
-from excavator.hydraulics.cylinders import CYLINDERS
+from excavator.hydraulics.cylinders import CYLINDERS, cylinder_lengths
 from excavator.hydraulics.forces import areas, relief_force_limits
 from excavator.kinematics.inverse import check_limits, inverse_kinematics
 from excavator.kinematics.path import MOVE_PERIOD, machine_move, move_path
@@ -157,11 +157,7 @@ class Retimed(Frozen):
         q, qd and qdd. Past the end a cycle goes on into its next period and a path from
         rest stays at rest."""
         t = np.arange(int(np.ceil(self.duration / dt - 1e-9)) + 1) * dt
-        if self.path.cyclic:
-            local = np.mod(t, self.duration)
-            local[-1] = t[-1] - self.duration if t[-1] >= self.duration else t[-1]
-        else:
-            local = np.minimum(t, self.duration)
+        local = np.mod(t, self.duration) if self.path.cyclic else np.minimum(t, self.duration)
         i = np.clip(np.searchsorted(self.t, local, side="right") - 1, 0, len(self.sdd) - 1)
         tau = local - self.t[i]
         u = self.sdd[i]
@@ -235,21 +231,19 @@ def _hydraulic_rows(
 
 
 def _electric_rows(
-    model: ExcavatorModel, limits: Limits, terms: tuple[np.ndarray, ...], rods: tuple[Any, ...]
+    limits: Limits, terms: tuple[np.ndarray, ...], rate: np.ndarray, bend: np.ndarray
 ) -> _Rows:
-    """Both modes' motor torques and the motors' speeds (module docstring); ``rods`` the
-    rods' dl/ds, d^2l/ds^2 coefficients (a_l, b_l), each (N, 4)."""
+    """Both modes' motor torques and the motors' speeds (module docstring); ``rate`` the
+    rods' dl/ds and ``bend`` their d^2l/ds^2, each (N, 4): l'' = rate u + bend x."""
     drive, m = limits.drive, limits.margin
     assert drive is not None
-    rate, (rod_a, rod_b) = rods
-    grid = np.linspace(0.0, drive.max_speed, 257)
-    torque = m * float(drive.limit("peak", grid).min())
+    torque = m * drive.least_peak()
     rotor = drive.rotor_inertia * drive.ratio
     a, b, c = terms
     rows = []
     for factor in (drive.efficiency, 1 / drive.back_efficiency):
         k = 1 / (factor * drive.ratio)
-        rows.append((k * a + rotor * rod_a, k * b + rotor * rod_b, k * c))
+        rows.append((k * a + rotor * rate, k * b + rotor * bend, k * c))
     a2, b2, c2 = (np.hstack(parts) for parts in zip(*rows, strict=True))
     n = len(rate)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -276,13 +270,13 @@ def _rows(model: ExcavatorModel, path: JointPath, s: np.ndarray, limits: Limits)
             f"{path.name} leaves the joint limits {where}: {error.reason}"
         ) from None
     terms = _force_terms(model, q, qs, qss, limits.tip_force)
-    jacobian, curvature = rod_state(model, q)
-    rate = jacobian * qs
     if limits.drive is None:
-        rows = _hydraulic_rows(model, limits, terms, rate)
+        _, jacobian = cylinder_lengths(model.params, q)
+        rows = _hydraulic_rows(model, limits, terms, jacobian * qs)
     else:
-        rods = (rate, (jacobian * qs, jacobian * qss + curvature * qs**2))
-        rows = _electric_rows(model, limits, terms, rods)
+        jacobian, curvature = rod_state(model, q)  # the rotors' l'' needs d^2l/dq^2
+        rate, bend = jacobian * qs, jacobian * qss + curvature * qs**2
+        rows = _electric_rows(limits, terms, rate, bend)
     keep = np.isfinite(rows.a).all(axis=0)  # a joint without an actuator: a fixed swing
     x_keep = ~np.isnan(rows.x_max).all(axis=0)
     x_max = np.where(np.isnan(rows.x_max), np.inf, rows.x_max)[:, x_keep]

@@ -25,11 +25,9 @@ machine's pump, for its hours per charge: an assumption (no figure reached from 
 
 
 def _arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--motor",
-        metavar="MACHINE",
-        default="exact",
-        help="the shipped machine whose electric section (motor, screw, battery) sizes the "
+    options.motor(
+        parser,
+        "the shipped machine whose electric section (motor, screw, battery) sizes the "
         "electric actuators (default: exact)",
     )
     parser.add_argument(

@@ -510,12 +510,8 @@ def _plan_rows(model: ExcavatorModel, repeats: int) -> list[Row]:
     command = [sys.executable, "-m", "excavator", "simulate", "--duration", "3"]
     whole = partial(subprocess.run, command, stdout=subprocess.DEVNULL, check=True)
     path = retiming.move_joint_path(model)
-    ground = -model.params.whole_machine["swing_pin"][1] if model.params.whole_machine else 0.0
-    start = optimal.arm_pose(model.params, (1.9, ground + 0.15), math.radians(-175), 0.0, "dig")
-    swing = math.radians(45)
-    end = optimal.arm_pose(model.params, (2.6, ground + 1.4), math.radians(-50), swing, "dump")
-    truck = optimal.Truck(2.2, 1.0, swing)
-    problem = optimal.Problem(start, end, model.payload_mass, ground, truck, intervals=100)
+    truck = optimal.Truck(2.2, 1.0, math.radians(45))
+    problem = optimal.dig_to_dump(model, truck, intervals=100)
     return [
         _paired(
             "plan",

@@ -202,13 +202,7 @@ def _forces_arguments(parser: argparse.ArgumentParser) -> None:
         help="your own operation instead of the move: a CSV of t,x3,y3,z3,pitch "
         "or t,q1,q2,q3,q4 (SI), optionally with fx,fy,fz",
     )
-    parser.add_argument(
-        "--tip-force",
-        metavar="FX,FY,FZ",
-        default=None,
-        type=options.numbers(3, options.force, "three forces FX,FY,FZ in N"),
-        help="force on the machine at the tooth tip, N in frame I (y up)",
-    )
+    options.tip_force(parser, "force on the machine at the tooth tip, N in frame I (y up)")
     parser.add_argument(
         "--strict",
         action="store_true",

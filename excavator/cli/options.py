@@ -263,6 +263,22 @@ def period(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def tip_force(parser: argparse.ArgumentParser, text: str) -> None:
+    """``--tip-force FX,FY,FZ``: a force on the teeth (N, frame I), as ``text`` says."""
+    parser.add_argument(
+        "--tip-force",
+        metavar="FX,FY,FZ",
+        type=numbers(3, force, "three forces FX,FY,FZ in N"),
+        help=text,
+    )
+
+
+def motor(parser: argparse.ArgumentParser, text: str) -> None:
+    """``--motor MACHINE``: the shipped machine whose electric section sizes the electric
+    actuators of a hydraulic one (``excavator compare``'s rule), as ``text`` says."""
+    parser.add_argument("--motor", metavar="MACHINE", default="exact", help=text)
+
+
 def hydraulic(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--feedback",

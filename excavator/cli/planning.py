@@ -37,12 +37,10 @@ def _common(parser: argparse.ArgumentParser) -> None:
         "actuators (a machine without an electric section gets --motor's, sized by "
         "excavator compare's rule)",
     )
-    parser.add_argument(
-        "--motor",
-        metavar="MACHINE",
-        default="exact",
-        help="with --actuation electric on a hydraulic machine: the shipped machine whose "
-        "motor sizes its electric actuators (default: exact)",
+    options.motor(
+        parser,
+        "with --actuation electric on a hydraulic machine: the shipped machine whose motor "
+        "sizes its electric actuators (default: exact)",
     )
     parser.add_argument(
         "--margin",
@@ -69,11 +67,8 @@ def _retime_arguments(parser: argparse.ArgumentParser) -> None:
         "(which is retimed as a cycle)",
     )
     _common(parser)
-    parser.add_argument(
-        "--tip-force",
-        metavar="FX,FY,FZ",
-        type=options.numbers(3, options.force, "three forces FX,FY,FZ in N"),
-        help="a force on the machine at the tooth tip, N in frame I (y up), held all along",
+    options.tip_force(
+        parser, "a force on the machine at the tooth tip, N in frame I (y up), held all along"
     )
     parser.add_argument(
         "--grid",
@@ -95,14 +90,10 @@ def _retime_arguments(parser: argparse.ArgumentParser) -> None:
 def drive_and_model(args: argparse.Namespace, model: ExcavatorModel) -> tuple[Any, Any]:
     """The Drive and the model that --actuation electric plans on, or (None, ``model``)."""
     if args.actuation == "hydraulic":
-        from excavator.machine.parameters import require_hydraulic
+        from excavator.machine.parameters import require_circuit, require_hydraulic
 
         require_hydraulic(model.params, "--actuation hydraulic")
-        if model.params.circuit is None or model.params.hydraulics is None:
-            raise ExcavatorError(
-                f"{model.params.path.name}: --actuation hydraulic needs the hydraulics and "
-                "circuit sections (the pump, the valves and the relief)"
-            )
+        require_circuit(model.params, "--actuation hydraulic")
         return None, model
     from excavator.dynamics.model import load_model
     from excavator.electric.drive import drive_of
@@ -134,13 +125,8 @@ def retime(args: argparse.Namespace, outputs: Outputs) -> Failures:
     tip = None if args.tip_force is None else np.array(args.tip_force)
     limits = retiming.Limits(args.margin, drive, tip, pump)
     result = retiming.retime(model, path, limits, args.grid)
-    t, q, qd, qdd = result.sample(args.dt)
-    stream = outputs.open(args.output)
-    names = [f"{n}{k}" for n in ("q", "qd", "qdd") for k in range(1, 5)]
-    stream.write(",".join(["t", *names]) + "\n")
-    np.savetxt(stream, np.column_stack([t, q, qd, qdd]), delimiter=",", fmt="%.12g")
-    report = _report(args, model, result)
-    print(report, file=sys.stdout if args.output is not None else sys.stderr, end="")
+    _write_joints(outputs, args.output, *result.sample(args.dt))
+    _tell(args, _report(args, model, result))
     return ()
 
 
@@ -264,39 +250,23 @@ def _problem(args: argparse.Namespace, model: ExcavatorModel, drive: Any) -> Any
     """The Problem the options ask for: the dig pose to the dump pose over the truck."""
     import math
 
-    from excavator.analysis.optimal import Problem, Truck, arm_pose
+    from excavator.analysis.optimal import Truck, dig_to_dump
 
-    whole = model.params.whole_machine
-    if whole is None:
-        raise ExcavatorError(
-            f"{model.params.path.name}: optimise needs the whole_machine section (the ground "
-            "under the machine)"
-        )
-    ground = -float(whole["swing_pin"][1])
-    angle = math.radians(args.truck_angle)
-    truck = Truck(args.truck_distance, args.truck_height, angle)
-    dig = args.dig or (1.9, ground + 0.15)
-    if dig[1] < ground:
-        raise ExcavatorError(f"--dig {dig[0]:g},{dig[1]:g}: the teeth are below the ground")
-    dump = (args.truck_distance + 0.4, ground + args.truck_height + 0.4)
-    start = arm_pose(model.params, dig, math.radians(-175.0), 0.0, "--dig")
-    end = arm_pose(model.params, dump, math.radians(-50.0), angle, "the dump pose over the truck")
+    truck = Truck(args.truck_distance, args.truck_height, math.radians(args.truck_angle))
     if args.objective == "energy" and args.duration is None and args.pareto is None:
         raise ExcavatorError("--objective energy needs --duration S")
-    return Problem(
-        start,
-        end,
-        model.payload_mass,
-        ground,
+    return dig_to_dump(
+        model,
         truck,
-        args.objective,
-        args.duration if args.objective == "energy" else None,
-        args.weight,
-        args.intervals,
-        args.margin,
-        drive,
-        args.max_iter,
-        None if args.pump_flow is None else args.pump_flow / 60e3,
+        args.dig,
+        objective=args.objective,
+        duration=args.duration if args.objective == "energy" else None,
+        weight=args.weight,
+        intervals=args.intervals,
+        margin=args.margin,
+        drive=drive,
+        max_iterations=args.max_iter,
+        pump_flow=None if args.pump_flow is None else args.pump_flow / 60e3,
     )
 
 
@@ -319,14 +289,16 @@ def optimise(args: argparse.Namespace, outputs: Outputs) -> Failures:
         )
     if args.plot is not None and args.pareto is None:
         raise ExcavatorError("--plot draws a Pareto front: it needs --pareto N")
+    if args.plot is not None:
+        need_extra("matplotlib", "plot", "--plot")
     if args.pareto is not None:
         return _pareto(args, outputs, model, replace(problem, objective="time"))
     solution = optimal.solve(model, problem)
     lines = _solution_lines(model, problem, solution)
     if problem.drive is None:
         lines.append(_checked(model, solution))
-    _write_motion(outputs, args, solution)
-    print("\n".join(lines), file=sys.stdout if args.output is not None else sys.stderr)
+    _write_joints(outputs, args.output, *_sampled(solution, 1e-3))
+    _tell(args, "\n".join(lines) + "\n")
     return ()
 
 
@@ -383,14 +355,19 @@ def _sampled(solution: Any, dt: float, hold: float = 0.0) -> tuple[Any, ...]:
     return t, spline(inside), spline(inside, 1) * moving, spline(inside, 2) * moving
 
 
-def _write_motion(outputs: Outputs, args: argparse.Namespace, solution: Any) -> None:
+def _write_joints(outputs: Outputs, path: Path | None, *columns: Any) -> None:
+    """A joint-form trajectory file with its rates (t, q, qd, qdd) to ``path`` or stdout."""
     import numpy as np
 
-    t, q, qd, qdd = _sampled(solution, 1e-3)
-    stream = outputs.open(args.output)
+    stream = outputs.open(path)
     names = [f"{n}{k}" for n in ("q", "qd", "qdd") for k in range(1, 5)]
     stream.write(",".join(["t", *names]) + "\n")
-    np.savetxt(stream, np.column_stack([t, q, qd, qdd]), delimiter=",", fmt="%.12g")
+    np.savetxt(stream, np.column_stack(columns), delimiter=",", fmt="%.12g")
+
+
+def _tell(args: argparse.Namespace, report: str) -> None:
+    """The report: on stdout where the motion goes to a file, else on stderr."""
+    print(report, file=sys.stdout if args.output is not None else sys.stderr, end="")
 
 
 def _pareto(
@@ -414,7 +391,6 @@ def _pareto(
     )
     outputs.open(args.output).write(text)
     if args.plot is not None:
-        need_extra("matplotlib", "plot", "--plot")
         from excavator.io.plots import plot_pareto
 
         plot_pareto(np.array(rows)[:, :2], model.params.path.name, outputs.open_binary(args.plot))

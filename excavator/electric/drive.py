@@ -54,6 +54,12 @@ class Drive(Frozen):
         """The ``duty``'s torque limit (N m) at motor speeds ``speed`` (rad/s, either sign)."""
         return np.polynomial.polynomial.polyval(np.abs(speed), self.duties[duty])
 
+    def least_peak(self) -> float:
+        """The least peak torque (N m) at any speed up to the maximum: a bound that holds
+        whatever the speed, for planners whose limits cannot follow it (sampled at 257
+        speeds)."""
+        return float(self.limit("peak", np.linspace(0.0, self.max_speed, 257)).min())
+
     def driving(self, torque: np.ndarray, speed: np.ndarray) -> np.ndarray:
         """Where the motor drives the screw (its power T omega >= 0, holding included)."""
         return torque * speed >= 0

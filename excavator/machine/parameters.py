@@ -38,6 +38,7 @@ __all__ = [
     "inertia_tensor",
     "load_parameters",
     "require_bucket",
+    "require_circuit",
     "require_hydraulic",
     "require_spatial",
     "require_swing",
@@ -645,6 +646,16 @@ def require_hydraulic(params: Parameters, what: str) -> None:
         raise ParameterError(
             f"{params.path.name}: {what} needs the relief pressure, and the file has no "
             "circuit section (relief_pressure, toggle_threshold)"
+        )
+
+
+def require_circuit(params: Parameters, what: str) -> None:
+    """One line where ``what`` needs the hydraulics section (pump, valves, oil) and the
+    file has none."""
+    if params.hydraulics is None:
+        raise ParameterError(
+            f"{params.path}: hydraulics: missing section, which {what} needs (the shipped "
+            "mini_excavator.yaml has one to copy)"
         )
 
 
