@@ -13,7 +13,7 @@ pytest.importorskip("casadi")
 
 import excavator
 from excavator.analysis.operation import analyse
-from excavator.analysis.optimal import Problem, Truck, arm_pose, motion_energy, solve
+from excavator.analysis.optimal import Problem, Truck, dig_to_dump, motion_energy, solve
 from excavator.cli import main
 from excavator.cli.planning import _sampled
 from excavator.hydraulics.circuit import circuit_of
@@ -23,11 +23,8 @@ from excavator.hydraulics.forces import areas, relief_force_limits
 
 @pytest.fixture(scope="module")
 def problem(loaded):
-    ground = -loaded.params.whole_machine["swing_pin"][1]
-    start = arm_pose(loaded.params, (1.9, ground + 0.15), math.radians(-175), 0.0, "dig")
-    end = arm_pose(loaded.params, (2.6, ground + 1.4), math.radians(-50), math.radians(45), "dump")
     truck = Truck(2.2, 1.0, math.radians(45))
-    return Problem(start, end, loaded.payload_mass, ground, truck, "energy", 4.0, intervals=30)
+    return dig_to_dump(loaded, truck, objective="energy", duration=4.0, intervals=30)
 
 
 @pytest.fixture(scope="module")
@@ -56,11 +53,6 @@ def test_the_optimum_keeps_every_limit_between_its_nodes(loaded, problem, cheape
     assert points[:, 1].min() >= problem.ground - 0.01 * abs(problem.ground)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known defect: a warm start or the doubled grid ends about 4 % away (12.2 against "
-    "12.7 kJ): the smoothing term's weight grows with the grid",
-)
 def test_warm_starts_and_a_finer_grid_reach_the_same_energy(loaded, problem, cheapest):
     for warm in (2.0, 6.0):
         other = solve(loaded, problem, warm_duration=warm)

@@ -51,7 +51,9 @@ __all__ = [
     "Solution",
     "Truck",
     "arm_pose",
+    "dig_to_dump",
     "estimated_seconds",
+    "ground_of",
     "motion_energy",
     "node_values",
     "solve",
@@ -180,6 +182,43 @@ def arm_pose(
         raise ExcavatorError(f"{what}: {error.reason}") from None
 
 
+DIG_PITCH, DUMP_PITCH = math.radians(-175.0), math.radians(-50.0)
+"""The bucket's pitch (rad) at the dig pose, full and curled, and at the dump pose, open:
+assumptions, like the dig-and-dump cycle's (``excavator.analysis.cycle.CycleSpec``)."""
+DIG_TEETH = (1.9, 0.15)
+"""The teeth at the dig pose by default: m out from the swing axis and above the ground."""
+OVER_THE_SIDE = 0.4
+"""How far past the truck's side and above it the teeth dump (m): an assumption."""
+
+
+def ground_of(params: Any, what: str) -> float:
+    """The ground's height in frame I (m): the whole machine's, below its slew pin;
+    ExcavatorError, one line naming ``what``, without a whole_machine section."""
+    if params.whole_machine is None:
+        raise ExcavatorError(
+            f"{params.path.name}: {what} needs the whole_machine section (the ground under "
+            "the machine)"
+        )
+    return -float(params.whole_machine["swing_pin"][1])
+
+
+def dig_to_dump(
+    model: ExcavatorModel, truck: Truck, dig: tuple[float, float] | None = None, **given: Any
+) -> Problem:
+    """The Problem from the dig pose (the teeth at ``dig``, m in frame I, by default
+    DIG_TEETH over the ground; bucket full at DIG_PITCH) to the dump pose, the teeth
+    OVER_THE_SIDE past the ``truck``'s side and above it at DUMP_PITCH, with the model's
+    payload; ``given``, the Problem's other fields."""
+    ground = ground_of(model.params, "optimise")
+    teeth = dig or (DIG_TEETH[0], ground + DIG_TEETH[1])
+    if teeth[1] < ground:
+        raise ExcavatorError(f"--dig {teeth[0]:g},{teeth[1]:g}: the teeth are below the ground")
+    dump = (truck.distance + OVER_THE_SIDE, ground + truck.height + OVER_THE_SIDE)
+    start = arm_pose(model.params, teeth, DIG_PITCH, 0.0, "--dig")
+    end = arm_pose(model.params, dump, DUMP_PITCH, truck.angle, "the dump pose over the truck")
+    return Problem(start, end, model.payload_mass, ground, truck, **given)
+
+
 def _smooth_max(a: Any, b: Any) -> Any:
     import casadi as ca
 
@@ -197,16 +236,15 @@ class _Builder:
         self.opti = ca.Opti()
         n = problem.intervals + 1
         self.q, self.qd, self.qdd = (self.opti.variable(4, n) for _ in range(3))
-        if problem.objective == "energy":
-            self.duration: Any = problem.duration
-        else:
-            self.duration = self.opti.variable()
+        self.free = problem.objective != "energy"  # the duration is an unknown
+        self.duration: Any = self.opti.variable() if self.free else problem.duration
         self.named: list[tuple[str, Any, float, float]] = []
+        self.where = ""  # which points the constraints being kept are at, for their names
         function = _Nodes(model, problem.payload).function
         self.nodes, self.middles = function.map(n), function.map(n - 1)
 
     def keep(self, name: str, expression: Any, low: float, high: float) -> None:
-        name += getattr(self, "where", "")
+        name += self.where
         self.named.append((name, expression, low, high))
         self.opti.subject_to(self.opti.bounded(low, expression, high))
 
@@ -225,7 +263,7 @@ class _Builder:
         lower, upper = self.model.params.lower_limits, self.model.params.upper_limits
         for k in range(4):
             self.keep(f"joint limit {k + 1}", q[k, :], float(lower[k]), float(upper[k]))
-        if not isinstance(self.duration, float):
+        if self.free:
             opti.subject_to(opti.bounded(0.2, self.duration, 120.0))
         mid = (  # each interval's middle, on its cubic: the limits kept there too
             (q[:, 1:] + q[:, :-1]) / 2 + h * (qd[:, :-1] - qd[:, 1:]) / 8,
@@ -233,7 +271,7 @@ class _Builder:
             (qdd[:, 1:] + qdd[:, :-1]) / 2,
         )
         power = self._limits(self.nodes(q, qd, qdd), "")
-        self._limits(self.middles(*mid), " (between nodes)")
+        self._limits(self.middles(*mid), " (between nodes)", energy=False)
         energy = ca.sum2(h * (power[:, 1:] + power[:, :-1]) / 2)
         objective = {  # in s and kJ: scaled for IPOPT
             "time": self.duration,
@@ -244,9 +282,9 @@ class _Builder:
         opti.minimize(objective + SMOOTHING * jerk)
         return energy
 
-    def _limits(self, values: Any, where: str) -> Any:
-        """Every limit at one set of points (the nodes, or the intervals' middles): the
-        power there."""
+    def _limits(self, values: Any, where: str, energy: bool = True) -> Any:
+        """Every limit at one set of points (the nodes, or the intervals' middles), and with
+        ``energy`` the power there (the energy is summed over the nodes alone)."""
         ca, opti = self.ca, self.opti
         force, rate, accel, point3, point4 = values
         n = force.shape[1]
@@ -257,8 +295,8 @@ class _Builder:
         self.where = where
         self._obstacles(point3, point4)
         if self.problem.drive is None:
-            return self._hydraulic(force, extend, retract)
-        return self._electric(force, rate, accel, extend, retract)
+            return self._hydraulic(force, extend, retract, energy)
+        return self._electric(force, rate, accel, (extend, retract), energy)
 
     def _obstacles(self, *points: Any) -> None:
         p = self.problem
@@ -271,7 +309,7 @@ class _Builder:
             clear = _smooth_max(truck.distance - reach, height - p.ground - truck.height)
             self.keep(f"truck's side, {name}", clear, 0.0, math.inf)
 
-    def _hydraulic(self, force: Any, extend: Any, retract: Any) -> Any:
+    def _hydraulic(self, force: Any, extend: Any, retract: Any, energy: bool) -> Any:
         ca, p, params = self.ca, self.problem, self.model.params
         m = p.margin
         circuit = circuit_of(params)
@@ -285,6 +323,8 @@ class _Builder:
         flow = ca.sum1(ca.diag(cap) @ extend + ca.diag(annulus) @ retract)
         pump = circuit.pump_flow if p.pump_flow is None else p.pump_flow
         self.keep("pump flow", flow, 0.0, m * pump)
+        if not energy:
+            return None
         mpa = self.opti.variable(1, force.shape[1])  # the pump's pressure in MPa: scaled
         for k in range(4):
             self.opti.subject_to(1e6 * mpa >= force[k, :] / cap[k] + circuit.margin)
@@ -292,18 +332,20 @@ class _Builder:
         self.opti.set_initial(mpa, float(circuit.margin) / 1e6 + 5)
         return 1e6 * mpa * flow / circuit.pump_efficiency
 
-    def _electric(self, force: Any, rate: Any, accel: Any, extend: Any, retract: Any) -> Any:
+    def _electric(self, force: Any, rate: Any, accel: Any, split: Any, energy: bool) -> Any:
         ca, p, drive = self.ca, self.problem, self.problem.drive
         assert drive is not None
         m = p.margin
-        torque = m * float(drive.limit("peak", np.linspace(0, drive.max_speed, 257)).min())
+        torque = m * drive.least_peak()
         rotor = drive.rotor_inertia * drive.ratio
         for k, name in enumerate(("swing", "boom", "stick", "bucket")):
             for factor, mode in ((drive.efficiency, ""), (1 / drive.back_efficiency, " back")):
                 shaft = force[k, :] / (factor * drive.ratio[k]) + rotor[k] * accel[k, :]
                 self.keep(f"motor torque{mode}, {name}", shaft, -torque, torque)
-            speed = drive.ratio[k] * (extend[k, :] + retract[k, :])
+            speed = drive.ratio[k] * (split[0][k, :] + split[1][k, :])
             self.keep(f"motor speed, {name}", speed, 0.0, m * drive.max_speed)
+        if not energy:
+            return None
         n = force.shape[1]
         parts = [self.opti.variable(4, n) for _ in range(4)]
         for part in parts:
@@ -314,14 +356,14 @@ class _Builder:
         shaft = w_in / drive.efficiency - w_out * drive.back_efficiency + reflected @ (accel * rate)
         self.opti.subject_to(ca.vec(shaft - s_in + s_out) == 0)
         chain = drive.motor_efficiency * drive.inverter_efficiency
-        regenerative = 1.0 if p.drive is not None and _regenerative(self.model) else 0.0
+        regenerative = 1.0 if _regenerative(self.model) else 0.0
         return ca.sum1(s_in / chain - regenerative * chain * s_out)
 
     def warm(self, duration: float) -> None:
         _, q, qd, qdd = straight_motion(self.problem, duration, self.problem.intervals + 1)
         for variable, value in ((self.q, q), (self.qd, qd), (self.qdd, qdd)):
             self.opti.set_initial(variable, value.T)
-        if not isinstance(self.duration, float):
+        if self.free:
             self.opti.set_initial(self.duration, duration)
 
 
@@ -354,11 +396,17 @@ def _regenerative(model: ExcavatorModel) -> bool:
     return electric is not None and electric.get("braking") == "regenerative"
 
 
+def _values(builder: _Builder, value_of: Any) -> Any:
+    """Each named constraint's label, its values (by ``value_of``: the solution's, or the
+    last iterate's), and its bounds."""
+    for label, expression, low, high in builder.named:
+        yield label, np.atleast_1d(np.asarray(value_of(expression), float)).ravel(), low, high
+
+
 def _worst(builder: _Builder) -> str:
     """The most violated named constraint at IPOPT's last iterate, as one phrase."""
     worst, name = 0.0, "the dynamics (the collocation equations)"
-    for label, expression, low, high in builder.named:
-        value = np.atleast_1d(np.asarray(builder.opti.debug.value(expression), float)).ravel()
+    for label, value, low, high in _values(builder, builder.opti.debug.value):
         scale = max(
             abs(low) if math.isfinite(low) else 0.0, abs(high) if math.isfinite(high) else 0.0, 1e-3
         )
@@ -392,13 +440,10 @@ def solve(model: ExcavatorModel, problem: Problem, warm_duration: float = 3.0) -
             f"{stats.get('iter_count', '?')} iterations); most violated: {_worst(builder)}"
         ) from None
     seconds = time.perf_counter() - start
-    duration = (
-        float(found.value(builder.duration)) if problem.duration is None else problem.duration
-    )
+    duration = float(found.value(builder.duration)) if builder.free else builder.duration
     q, qd, qdd = (np.asarray(found.value(v)).T for v in (builder.q, builder.qd, builder.qdd))
     use = {}
-    for label, expression, low, high in builder.named:
-        value = np.atleast_1d(np.asarray(found.value(expression), float)).ravel()
+    for label, value, low, high in _values(builder, found.value):
         scale = [abs(b) for b in (low, high) if math.isfinite(b) and b != 0]
         if scale:
             use[label] = float(np.max(np.abs(value)) / max(scale))
