@@ -310,13 +310,7 @@ def _text(r: dict[str, Any]) -> str:
             1e3 * e["tracking_error_m"],
             ".2f",
         ),
-        _row("peak power [kW]", h["peak_power_W"] / 1e3, e["peak_power_W"] / 1e3, ".2f"),
-        _row(
-            f"hours per {r['battery_kWh']:g} kWh",
-            h["hours_per_battery"],
-            e["hours_per_battery"],
-            ".1f",
-        ),
+        *_power_rows(r, h, e),
         *_where(h, e),
         "Leads [mm]: "
         + ", ".join(f"{c} {v:.3f}" for c, v in e["leads_mm"].items())
@@ -327,6 +321,15 @@ def _text(r: dict[str, Any]) -> str:
         f"pump driven from the battery at {h['pump_drive_efficiency']:.0%} (an assumption).",
     ]
     return "\n".join(lines) + "\n" + _cycle_text(r)
+
+
+def _power_rows(r: dict[str, Any], h: dict[str, Any], e: dict[str, Any]) -> list[str]:
+    """The peak power and the hours per battery of a cycle, hydraulic against electric."""
+    kwh = f"hours per {r['battery_kWh']:g} kWh"
+    return [
+        _row("peak power [kW]", h["peak_power_W"] / 1e3, e["peak_power_W"] / 1e3, ".2f"),
+        _row(kwh, h["hours_per_battery"], e["hours_per_battery"], ".1f"),
+    ]
 
 
 def _where(h: dict[str, Any], e: dict[str, Any]) -> list[str]:
@@ -351,13 +354,7 @@ def _cycle_text(r: dict[str, Any]) -> str:
         "",
         _row("", "hydraulic", "electric"),
         _row("energy per cycle [J]", h["energy_J"], e["energy_J"], ".1f"),
-        _row("peak power [kW]", h["peak_power_W"] / 1e3, e["peak_power_W"] / 1e3, ".2f"),
-        _row(
-            f"hours per {r['battery_kWh']:g} kWh",
-            h["hours_per_battery"],
-            e["hours_per_battery"],
-            ".1f",
-        ),
+        *_power_rows(r, h, e),
         *_where(h, e),
         f"Point 3 off its path after 1 s: {1e3 * h['tracking_error_m']:.2f} mm on the "
         f"hydraulics, {1e3 * e['tracking_error_m']:.2f} mm on the electric actuators. Motors at "
