@@ -15,7 +15,6 @@ import excavator
 from excavator.analysis.operation import analyse
 from excavator.analysis.optimal import Problem, Truck, dig_to_dump, motion_energy, solve
 from excavator.cli import main
-from excavator.cli.planning import _sampled
 from excavator.hydraulics.circuit import circuit_of
 from excavator.hydraulics.cylinders import cylinder_lengths
 from excavator.hydraulics.forces import areas, relief_force_limits
@@ -32,14 +31,9 @@ def cheapest(loaded, problem):
     return solve(loaded, problem)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known defect: on 30 intervals the least-energy motion's pump flow rises about 12 % "
-    "above its derated bound between the nodes and the middles where it is kept",
-)
 def test_the_optimum_keeps_every_limit_between_its_nodes(loaded, problem, cheapest):
     params = loaded.params
-    t, q, qd, qdd = _sampled(cheapest, problem.duration / (10 * problem.intervals))
+    t, q, qd, qdd = cheapest.sample(problem.duration / (10 * problem.intervals))
     force = analyse(loaded, t, q, qd, qdd).force
     low, high = relief_force_limits(params)
     assert np.max(np.maximum(force / high, force / low)) <= 0.9 * 1.01
@@ -64,16 +58,18 @@ def test_warm_starts_and_a_finer_grid_reach_the_same_energy(loaded, problem, che
 def test_the_energy_is_the_quasi_static_rule_recomputed(loaded, problem, cheapest):
     cap, annulus = areas(loaded.params)
     circuit = circuit_of(loaded.params)
-    t, q, qd, qdd = cheapest.t, cheapest.q, cheapest.qd, cheapest.qdd
-    force = analyse(loaded, t, q, qd, qdd).force
+    q, qd, qdd = cheapest.ends()  # both ends of each interval, with its own acceleration
+    force = analyse(loaded, np.zeros(len(q)), q, qd, qdd).force
     _, dl_dq = cylinder_lengths(loaded.params, q)
     rate = dl_dq * qd
     flow = (np.where(rate >= 0, cap, annulus) * np.abs(rate)).sum(axis=1)
     pressure = np.max(np.maximum(force / cap, -force / annulus), axis=1) + circuit.margin
     power = pressure * flow / circuit.pump_efficiency
-    by_hand = float(np.sum(np.diff(t) * (power[1:] + power[:-1]) / 2))
+    n, h = problem.intervals, problem.duration / problem.intervals
+    by_hand = float(np.sum(h * (power[:n] + power[n:]) / 2))
     assert cheapest.energy == pytest.approx(by_hand, rel=1e-6)
-    assert motion_energy(loaded, problem, t, q, qd, qdd) == pytest.approx(by_hand, rel=1e-6)
+    t, *fine = cheapest.sample(h / 20)  # the same energy, finely, within the grid's error
+    assert motion_energy(loaded, problem, t, *fine) == pytest.approx(by_hand, rel=0.01)
 
 
 def test_the_circuit_tracks_the_least_time_motion_to_the_dump_pose(tmp_path, capsys):

@@ -2,11 +2,14 @@
 dynamics (``excavator.engine.symbolic``), solved by IPOPT through casadi (the extra
 ``[plan]``), warm-started from a straight joint-space motion.
 
-The motion is N intervals of h = T / N. At each of the N + 1 nodes the joint angles q, rates
-qd and accelerations qdd are unknowns, tied by Hermite's cubic over each interval:
-q+ = q + h (qd + qd+) / 2 + h^2 (qdd - qdd+) / 12 and qd+ = qd + h (qdd + qdd+) / 2. The
-dynamics enter as inverse dynamics, tau = RNEA(q, qd, qdd) with the payload at the bucket's
-centre of mass (eq. 32), and the rod forces F = tau / (dl/dq) (eq. 19). At every node:
+The motion is N intervals of h = T / N. The joint angles q and rates qd at the N + 1 nodes
+and one acceleration qdd per interval are the unknowns, tied exactly by that constant
+acceleration: q+ = q + h qd + h^2 qdd / 2 and qd+ = qd + h qdd. So the rates are linear
+within an interval and reach their extremes at its ends, where every limit is kept: at both
+ends of each interval, with its own acceleration (2N points; a limit on a rate, such as the
+pump's flow, then holds between them too, up to the slow change of dl/dq). The dynamics
+enter as inverse dynamics, tau = RNEA(q, qd, qdd) with the payload at the bucket's centre of
+mass (eq. 32), and the rod forces F = tau / (dl/dq) (eq. 19). At each of those points:
 
 - the joint limits, and each limit of ``excavator.analysis.retiming`` derated by the margin:
   relief forces, the valves' rod speeds and the pump's flow (each rod's speed split into
@@ -24,14 +27,15 @@ Q = sum A_cap e + A_ann r and the pump pressure p_s at least every working side'
 cylinder whose spool is shut does not set it. On electric actuators, the battery's: the rod
 power F l' through the screw (w+ / eta - w- eta_b), plus the rotors' J ratio^2 l'' l', through
 the motor and inverter (s+ / (eta_m eta_i) - s- eta_m eta_i, the returned part only where
-braking is regenerative); the battery's resistance is left out.
+braking is regenerative); the battery's resistance is left out. Each interval's energy is
+the trapezoid of the power at its two ends.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -56,6 +60,7 @@ __all__ = [
     "ground_of",
     "motion_energy",
     "node_values",
+    "quasi_static_power",
     "solve",
     "straight_motion",
 ]
@@ -64,13 +69,16 @@ MAX_INTERVALS = 400
 """Most collocation intervals of one solve."""
 SHARPNESS = 50.0
 """k (1/m) of the obstacles' smooth maximum: the corner rounded by log(2) / k, 14 mm."""
-SMOOTHING = 1e-2
-"""Weight (s or kJ per (rad/s^2)^2) of the squared changes of acceleration from node to node
-in the objective: without it a least-time motion may alternate its accelerations between
-nodes, within every limit at the nodes and far past them between (a regularisation; the
-limits are kept at the intervals' middles too)."""
-SECONDS_PER_ITERATION = 2.5e-4
-"""IPOPT's time per iteration per interval here (measured on 100 intervals: about 25 ms)."""
+SMOOTHING = 1e-3
+"""Weight (s or kJ per (rad/s^3)^2 s) of the integral of the squared jerk in the objective,
+sum over the nodes of (qdd+ - qdd)^2 / h: a regularisation. Without it the least energy
+falls with every refinement of the grid (13.2, 12.3 and 11.6 kJ on 30, 60 and 120 intervals
+for the docs' 4 s swing), the accelerations alternating from interval to interval to play
+the quasi-static pump pressure (the highest working side's) against the flows; with it, 30
+and 60 intervals agree to 0.01 %, and the least time to 0.2 %."""
+SECONDS_PER_ITERATION = 1.1e-3
+"""IPOPT's time per iteration per interval here (measured on 100 intervals: about 0.1 s an
+iteration, most of it in IPOPT's own linear algebra)."""
 
 
 @dataclass(frozen=True)
@@ -107,9 +115,10 @@ class Problem:
 
 @dataclass(frozen=True, repr=False)
 class Solution(Frozen):
-    """The optimum: node times ``t`` (N + 1,), ``q``, ``qd``, ``qdd`` (N + 1, 4), its
-    ``energy`` (J) and ``duration`` (s), IPOPT's ``iterations`` and the ``seconds`` of the
-    solve, and each named limit's largest ``use`` of its derated value."""
+    """The optimum: node times ``t`` (N + 1,), ``q`` and ``qd`` there (N + 1, 4), each
+    interval's acceleration ``qdd`` (N, 4), its ``energy`` (J) and ``duration`` (s), IPOPT's
+    ``iterations`` and the ``seconds`` of the solve, and each named limit's largest ``use``
+    of its derated value."""
 
     t: np.ndarray
     q: np.ndarray
@@ -120,6 +129,26 @@ class Solution(Frozen):
     iterations: int
     seconds: float
     use: dict[str, float] = field(default_factory=dict)
+
+    def ends(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """q, qd and qdd at both ends of each interval, with its own acceleration: the
+        points the limits are kept at, (2N, 4) each, the starts first."""
+        return (
+            np.vstack([self.q[:-1], self.q[1:]]),
+            np.vstack([self.qd[:-1], self.qd[1:]]),
+            np.vstack([self.qdd, self.qdd]),
+        )
+
+    def sample(self, dt: float, hold: float = 0.0) -> tuple[np.ndarray, ...]:
+        """The motion every ``dt`` s, each interval at its constant acceleration, held at
+        rest ``hold`` s past its end: t, q, qd and qdd."""
+        t = np.arange(round((self.duration + hold) / dt) + 1) * dt
+        inside = np.minimum(t, self.duration)
+        k = np.minimum((inside / (self.duration / len(self.qdd))).astype(int), len(self.qdd) - 1)
+        tau = (inside - self.t[k])[:, None]
+        moving = (t <= self.duration)[:, None]
+        q = self.q[k] + self.qd[k] * tau + self.qdd[k] * tau**2 / 2
+        return t, q, (self.qd[k] + self.qdd[k] * tau) * moving, self.qdd[k] * moving
 
 
 def straight_motion(problem: Problem, duration: float, nodes: int) -> tuple[np.ndarray, ...]:
@@ -234,17 +263,15 @@ class _Builder:
 
         self.ca, self.model, self.problem = ca, model, problem
         self.opti = ca.Opti()
-        n = problem.intervals + 1
-        self.q, self.qd, self.qdd = (self.opti.variable(4, n) for _ in range(3))
+        n = problem.intervals
+        self.q, self.qd = self.opti.variable(4, n + 1), self.opti.variable(4, n + 1)
+        self.qdd = self.opti.variable(4, n)
         self.free = problem.objective != "energy"  # the duration is an unknown
         self.duration: Any = self.opti.variable() if self.free else problem.duration
         self.named: list[tuple[str, Any, float, float]] = []
-        self.where = ""  # which points the constraints being kept are at, for their names
-        function = _Nodes(model, problem.payload).function
-        self.nodes, self.middles = function.map(n), function.map(n - 1)
+        self.points = _Nodes(model, problem.payload).function.map(2 * n)
 
     def keep(self, name: str, expression: Any, low: float, high: float) -> None:
-        name += self.where
         self.named.append((name, expression, low, high))
         self.opti.subject_to(self.opti.bounded(low, expression, high))
 
@@ -252,10 +279,8 @@ class _Builder:
         ca, p, opti = self.ca, self.problem, self.opti
         q, qd, qdd = self.q, self.qd, self.qdd
         h = self.duration / p.intervals
-        collocation = q[:, 1:] - q[:, :-1] - h * (qd[:, 1:] + qd[:, :-1]) / 2
-        collocation -= h**2 * (qdd[:, :-1] - qdd[:, 1:]) / 12
-        opti.subject_to(ca.vec(collocation) == 0)
-        opti.subject_to(ca.vec(qd[:, 1:] - qd[:, :-1] - h * (qdd[:, 1:] + qdd[:, :-1]) / 2) == 0)
+        opti.subject_to(ca.vec(q[:, 1:] - q[:, :-1] - h * qd[:, :-1] - h**2 * qdd / 2) == 0)
+        opti.subject_to(ca.vec(qd[:, 1:] - qd[:, :-1] - h * qdd) == 0)
         opti.subject_to(q[:, 0] == p.start)
         opti.subject_to(q[:, -1] == p.end)
         opti.subject_to(qd[:, 0] == 0)
@@ -265,26 +290,21 @@ class _Builder:
             self.keep(f"joint limit {k + 1}", q[k, :], float(lower[k]), float(upper[k]))
         if self.free:
             opti.subject_to(opti.bounded(0.2, self.duration, 120.0))
-        mid = (  # each interval's middle, on its cubic: the limits kept there too
-            (q[:, 1:] + q[:, :-1]) / 2 + h * (qd[:, :-1] - qd[:, 1:]) / 8,
-            3 * (q[:, 1:] - q[:, :-1]) / (2 * h) - (qd[:, 1:] + qd[:, :-1]) / 4,
-            (qdd[:, 1:] + qdd[:, :-1]) / 2,
-        )
-        power = self._limits(self.nodes(q, qd, qdd), "")
-        self._limits(self.middles(*mid), " (between nodes)", energy=False)
-        energy = ca.sum2(h * (power[:, 1:] + power[:, :-1]) / 2)
+        ends = (ca.horzcat(q[:, :-1], q[:, 1:]), ca.horzcat(qd[:, :-1], qd[:, 1:]))
+        power = self._limits(self.points(*ends, ca.horzcat(qdd, qdd)))
+        n = p.intervals
+        energy = ca.sum2(h * (power[:, :n] + power[:, n:]) / 2)
         objective = {  # in s and kJ: scaled for IPOPT
             "time": self.duration,
             "energy": energy / 1e3,
             "weighted": (energy + p.weight * self.duration) / 1e3,
         }[p.objective]
-        jerk = ca.sumsqr(qdd[:, 1:] - qdd[:, :-1]) / p.intervals
+        jerk = ca.sumsqr(qdd[:, 1:] - qdd[:, :-1]) / h  # the integral of the squared jerk
         opti.minimize(objective + SMOOTHING * jerk)
         return energy
 
-    def _limits(self, values: Any, where: str, energy: bool = True) -> Any:
-        """Every limit at one set of points (the nodes, or the intervals' middles), and with
-        ``energy`` the power there (the energy is summed over the nodes alone)."""
+    def _limits(self, values: Any) -> Any:
+        """Every limit at the intervals' ends, and the power there."""
         ca, opti = self.ca, self.opti
         force, rate, accel, point3, point4 = values
         n = force.shape[1]
@@ -292,11 +312,10 @@ class _Builder:
         opti.subject_to(ca.vec(extend) >= 0)
         opti.subject_to(ca.vec(retract) >= 0)
         opti.subject_to(ca.vec(rate - extend + retract) == 0)
-        self.where = where
         self._obstacles(point3, point4)
         if self.problem.drive is None:
-            return self._hydraulic(force, extend, retract, energy)
-        return self._electric(force, rate, accel, (extend, retract), energy)
+            return self._hydraulic(force, extend, retract)
+        return self._electric(force, rate, accel, (extend, retract))
 
     def _obstacles(self, *points: Any) -> None:
         p = self.problem
@@ -309,7 +328,7 @@ class _Builder:
             clear = _smooth_max(truck.distance - reach, height - p.ground - truck.height)
             self.keep(f"truck's side, {name}", clear, 0.0, math.inf)
 
-    def _hydraulic(self, force: Any, extend: Any, retract: Any, energy: bool) -> Any:
+    def _hydraulic(self, force: Any, extend: Any, retract: Any) -> Any:
         ca, p, params = self.ca, self.problem, self.model.params
         m = p.margin
         circuit = circuit_of(params)
@@ -323,8 +342,6 @@ class _Builder:
         flow = ca.sum1(ca.diag(cap) @ extend + ca.diag(annulus) @ retract)
         pump = circuit.pump_flow if p.pump_flow is None else p.pump_flow
         self.keep("pump flow", flow, 0.0, m * pump)
-        if not energy:
-            return None
         mpa = self.opti.variable(1, force.shape[1])  # the pump's pressure in MPa: scaled
         for k in range(4):
             self.opti.subject_to(1e6 * mpa >= force[k, :] / cap[k] + circuit.margin)
@@ -332,7 +349,7 @@ class _Builder:
         self.opti.set_initial(mpa, float(circuit.margin) / 1e6 + 5)
         return 1e6 * mpa * flow / circuit.pump_efficiency
 
-    def _electric(self, force: Any, rate: Any, accel: Any, split: Any, energy: bool) -> Any:
+    def _electric(self, force: Any, rate: Any, accel: Any, split: Any) -> Any:
         ca, p, drive = self.ca, self.problem, self.problem.drive
         assert drive is not None
         m = p.margin
@@ -344,8 +361,6 @@ class _Builder:
                 self.keep(f"motor torque{mode}, {name}", shaft, -torque, torque)
             speed = drive.ratio[k] * (split[0][k, :] + split[1][k, :])
             self.keep(f"motor speed, {name}", speed, 0.0, m * drive.max_speed)
-        if not energy:
-            return None
         n = force.shape[1]
         parts = [self.opti.variable(4, n) for _ in range(4)]
         for part in parts:
@@ -360,7 +375,8 @@ class _Builder:
         return ca.sum1(s_in / chain - regenerative * chain * s_out)
 
     def warm(self, duration: float) -> None:
-        _, q, qd, qdd = straight_motion(self.problem, duration, self.problem.intervals + 1)
+        _, q, qd, _ = straight_motion(self.problem, duration, self.problem.intervals + 1)
+        qdd = np.diff(qd, axis=0) / (duration / self.problem.intervals)
         for variable, value in ((self.q, q), (self.qd, qd), (self.qdd, qdd)):
             self.opti.set_initial(variable, value.T)
         if self.free:
@@ -370,9 +386,16 @@ class _Builder:
 def motion_energy(
     model: ExcavatorModel, problem: Problem, t: np.ndarray, q: Any, qd: Any, qdd: Any
 ) -> float:
-    """The quasi-static energy (J) of a motion sampled at ``t``, by the module docstring's
-    rules with NumPy, each slack at its least (the pump's pressure at the highest working
-    side's, the rod power split by its sign): the trapezoids of its power."""
+    """The quasi-static energy (J) of a smooth motion sampled at ``t``: the trapezoids of its
+    power (``quasi_static_power``)."""
+    power = quasi_static_power(model, problem, q, qd, qdd)
+    return float(np.sum(np.diff(t) * (power[1:] + power[:-1]) / 2))
+
+
+def quasi_static_power(model: ExcavatorModel, problem: Problem, q: Any, qd: Any, qdd: Any) -> Any:
+    """The power (W) drawn from the source at each sample, by the module docstring's rules
+    with NumPy, each slack at its least (the pump's pressure at the highest working side's,
+    the rod power split by its sign)."""
     force, rate, accel, _, _ = node_values(model, problem.payload, q, qd, qdd)
     drive = problem.drive
     if drive is None:
@@ -388,7 +411,7 @@ def motion_energy(
         chain = drive.motor_efficiency * drive.inverter_efficiency
         back = chain if _regenerative(model) else 0.0
         power = np.where(shaft >= 0, shaft / chain, shaft * back).sum(axis=1)
-    return float(np.sum(np.diff(t) * (power[1:] + power[:-1]) / 2))
+    return power
 
 
 def _regenerative(model: ExcavatorModel) -> bool:
@@ -428,6 +451,7 @@ def solve(model: ExcavatorModel, problem: Problem, warm_duration: float = 3.0) -
     builder.build()
     builder.warm(problem.duration or warm_duration)
     options: dict[str, Any] = {"print_time": False, "ipopt.print_level": 0, "ipopt.sb": "yes"}
+    options["expand"] = True  # the NLP as SX: its derivatives evaluate faster
     options["ipopt.max_iter"] = problem.max_iterations
     builder.opti.solver("ipopt", options)
     start = time.perf_counter()
@@ -449,5 +473,8 @@ def solve(model: ExcavatorModel, problem: Problem, warm_duration: float = 3.0) -
             use[label] = float(np.max(np.abs(value)) / max(scale))
     t = np.linspace(0.0, duration, problem.intervals + 1)
     iterations = int(found.stats()["iter_count"])
-    spent = motion_energy(model, problem, t, q, qd, qdd)
-    return Solution(t, q, qd, qdd, spent, duration, iterations, seconds, use)
+    solution = Solution(t, q, qd, qdd, 0.0, duration, iterations, seconds, use)
+    power = quasi_static_power(model, problem, *solution.ends())
+    n, h = problem.intervals, duration / problem.intervals
+    spent = float(np.sum(h * (power[:n] + power[n:]) / 2))
+    return replace(solution, energy=spent)

@@ -297,7 +297,7 @@ def optimise(args: argparse.Namespace, outputs: Outputs) -> Failures:
     lines = _solution_lines(model, problem, solution)
     if problem.drive is None:
         lines.append(_checked(model, solution))
-    _write_joints(outputs, args.output, *_sampled(solution, 1e-3))
+    _write_joints(outputs, args.output, *solution.sample(1e-3))
     _tell(args, "\n".join(lines) + "\n")
     return ()
 
@@ -314,12 +314,22 @@ def _solution_lines(model: ExcavatorModel, problem: Any, solution: Any) -> list[
         f"# optimal ({problem.objective}): dig to dump on {model.params.path.name}, {kind}, "
         f"payload {problem.payload:.1f} kg, margin {problem.margin:g}",
         f"duration {solution.duration:.3f} s, energy from the {source} {solution.energy:.0f} J",
-        f"a straight joint-space motion of the same duration: {plain:.0f} J (the optimum "
-        f"saves {100 * (plain - solution.energy) / plain:.1f} %)",
+        f"a straight joint-space motion of the same duration: {plain:.0f} J "
+        f"({_saved(plain, solution.energy)})",
         f"IPOPT: {solution.iterations} iterations in {solution.seconds:.2f} s on "
         f"{problem.intervals} intervals",
         "binding: " + (", ".join(binding) if binding else "none"),
     ]
+
+
+def _saved(plain: float, spent: float) -> str:
+    """What the optimum saves against the straight motion, or what it costs more."""
+    share = 100 * (plain - spent) / plain
+    return (
+        f"the optimum saves {share:.1f} %"
+        if share >= 0
+        else f"the optimum takes {-share:.1f} % more"
+    )
 
 
 def _checked(model: ExcavatorModel, solution: Any) -> str:
@@ -331,7 +341,7 @@ def _checked(model: ExcavatorModel, solution: Any) -> str:
     from excavator.analysis.simulation import Reference
     from excavator.kinematics.frames import link_poses
 
-    t, q, qd, qdd = _sampled(solution, 1e-3, hold=0.5)
+    t, q, qd, qdd = solution.sample(1e-3, hold=0.5)
     reference = Reference(1e-3, q, qd, qdd)
     sim = hydraulic_simulation(model, 1e-3, t[-1], reference=reference)
     reached = link_poses(model.params, sim.run.states[-1:, :4])["bucket"][1][0]
@@ -340,19 +350,6 @@ def _checked(model: ExcavatorModel, solution: Any) -> str:
         "tracked on the hydraulic circuit: point 3 ends "
         f"{1e3 * float(np.linalg.norm(reached - goal)):.1f} mm from the dump pose"
     )
-
-
-def _sampled(solution: Any, dt: float, hold: float = 0.0) -> tuple[Any, ...]:
-    """The optimum every ``dt`` s by the cubic Hermite of its nodes (the collocation's own
-    interpolant), held at rest ``hold`` s past its end."""
-    import numpy as np
-    from scipy.interpolate import CubicHermiteSpline
-
-    spline = CubicHermiteSpline(solution.t, solution.q, solution.qd, axis=0)
-    t = np.arange(round((solution.duration + hold) / dt) + 1) * dt
-    inside = np.minimum(t, solution.duration)
-    moving = (t <= solution.duration)[:, None]
-    return t, spline(inside), spline(inside, 1) * moving, spline(inside, 2) * moving
 
 
 def _write_joints(outputs: Outputs, path: Path | None, *columns: Any) -> None:
