@@ -108,3 +108,41 @@ def test_pareto_energy_falls_as_the_duration_grows(tmp_path, capsys):
     rows = np.loadtxt(capsys.readouterr().out.splitlines()[1:], delimiter=",", ndmin=2)
     assert (np.diff(rows[:, 0]) > 0).all() and rows[1:, 1].max() <= rows[0, 1] * 1.01
     assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_return_trip_ends_at_the_dig_pose_empty(tmp_path, capsys, loaded, problem):
+    out = tmp_path / "cycle.csv"
+    assert main(["optimise", "--intervals", "16", "--return", "--output", str(out)]) == 0
+    report = capsys.readouterr().out
+    assert "back to dig" in report and "payload 0.0 kg" in report
+    assert float(report.split("point 3 ends ")[1].split(" mm")[0]) <= 20.0
+    rows = np.loadtxt(out, delimiter=",", skiprows=1)
+    np.testing.assert_allclose(rows[-1, 1:5], problem.start, atol=1e-6)  # IPOPT's tolerance
+    np.testing.assert_allclose(rows[-1, 5:9], 0.0, atol=1e-6)
+
+
+def test_electric_motors_keep_their_torque_and_speed_along_the_optimum(tmp_path, capsys):
+    from excavator.analysis.comparison import electric_variant
+    from excavator.analysis.electric import rod_state
+    from excavator.electric.drive import drive_of
+    from excavator.machine.catalogue import machine_file
+
+    out = tmp_path / "electric.csv"
+    argv = ["optimise", "--actuation", "electric", "--intervals", "16", "--output", str(out)]
+    assert main(argv) == 0
+    assert "energy from the battery" in capsys.readouterr().out
+    variant = electric_variant(
+        excavator.load_parameters(), excavator.load_parameters(machine_file("exact"))
+    )
+    model = excavator.load_model(variant)
+    drive = drive_of(variant)
+    rows = np.loadtxt(out, delimiter=",", skiprows=1)
+    t, q, qd, qdd = rows[:, 0], rows[:, 1:5], rows[:, 5:9], rows[:, 9:13]
+    force = analyse(model, t, q, qd, qdd).force
+    jacobian, curvature = rod_state(model, q)
+    rod = jacobian * qdd + curvature * qd**2
+    rotor = drive.rotor_inertia * drive.ratio * rod
+    bound = 0.9 * drive.least_peak() * 1.01
+    for factor in (drive.efficiency, 1 / drive.back_efficiency):  # either screw mode
+        assert np.abs(force / (factor * drive.ratio) + rotor).max() <= bound
+    assert np.abs(drive.speed(jacobian * qd)).max() <= 0.9 * drive.max_speed * 1.01

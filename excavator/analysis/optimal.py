@@ -142,7 +142,7 @@ class Solution(Frozen):
     def sample(self, dt: float, hold: float = 0.0) -> tuple[np.ndarray, ...]:
         """The motion every ``dt`` s, each interval at its constant acceleration, held at
         rest ``hold`` s past its end: t, q, qd and qdd."""
-        t = np.arange(round((self.duration + hold) / dt) + 1) * dt
+        t = np.arange(math.ceil((self.duration + hold) / dt - 1e-9) + 1) * dt  # to the end
         inside = np.minimum(t, self.duration)
         k = np.minimum((inside / (self.duration / len(self.qdd))).astype(int), len(self.qdd) - 1)
         tau = (inside - self.t[k])[:, None]

@@ -237,6 +237,12 @@ def _optimise_arguments(parser: argparse.ArgumentParser) -> None:
         f"{MAX_PARETO})",
     )
     parser.add_argument("--plot", metavar="FILE.png", type=Path, help="with --pareto: its plot")
+    parser.add_argument(
+        "--return",
+        dest="back",
+        action="store_true",
+        help="and back from the dump pose to the dig pose, empty, by the same objective",
+    )
     options.output(parser)
 
 
@@ -279,7 +285,9 @@ def optimise(args: argparse.Namespace, outputs: Outputs) -> Failures:
 
     drive, model = drive_and_model(args, machine_model(args))
     problem = _problem(args, model, drive)
-    solves = 1 + (args.pareto or 0)
+    if args.back and args.pareto is not None:
+        raise ExcavatorError("--return plans the whole cycle once: not with --pareto")
+    solves = 1 + (args.pareto or 0) + int(args.back)
     estimate = solves * optimal.estimated_seconds(problem)
     if estimate > time_budget():
         raise ExcavatorError(
@@ -293,13 +301,32 @@ def optimise(args: argparse.Namespace, outputs: Outputs) -> Failures:
         need_extra("matplotlib", "plot", "--plot")
     if args.pareto is not None:
         return _pareto(args, outputs, model, replace(problem, objective="time"))
-    solution = optimal.solve(model, problem)
-    lines = _solution_lines(model, problem, solution)
+    phases = [(problem, optimal.solve(model, problem))]
+    if args.back:
+        back = replace(problem, start=problem.end, end=problem.start, payload=0.0)
+        phases.append((back, optimal.solve(model, back)))
+    lines = [line for phase in phases for line in _solution_lines(model, *phase)]
     if problem.drive is None:
-        lines.append(_checked(model, solution))
-    _write_joints(outputs, args.output, *solution.sample(1e-3))
+        lines.append(_checked(model, phases))
+    _write_joints(outputs, args.output, *_joined(phases, 1e-3)[:4])
     _tell(args, "\n".join(lines) + "\n")
     return ()
+
+
+def _joined(phases: list[tuple[Any, Any]], dt: float, hold: float = 0.0) -> tuple[Any, ...]:
+    """The phases one after the other every ``dt`` s, the last held ``hold`` s at rest: t,
+    q, qd, qdd and the payload (kg) at each sample."""
+    import numpy as np
+
+    parts, start = [], 0.0
+    for k, (problem, solution) in enumerate(phases):
+        last = k == len(phases) - 1
+        t, q, qd, qdd = solution.sample(dt, hold if last else 0.0)
+        keep = slice(0, None) if k == 0 else slice(1, None)  # the joint sample once
+        payload = np.full(len(t), problem.payload)
+        parts.append([c[keep] for c in (t + start, q, qd, qdd, payload)])
+        start += float(t[-1])  # the next phase from where this one stops
+    return tuple(np.concatenate(column) for column in zip(*parts, strict=True))
 
 
 def _solution_lines(model: ExcavatorModel, problem: Any, solution: Any) -> list[str]:
@@ -311,8 +338,9 @@ def _solution_lines(model: ExcavatorModel, problem: Any, solution: Any) -> list[
     plain = motion_energy(model, problem, *straight)
     binding = [name for name, use in solution.use.items() if use >= 0.995]
     return [
-        f"# optimal ({problem.objective}): dig to dump on {model.params.path.name}, {kind}, "
-        f"payload {problem.payload:.1f} kg, margin {problem.margin:g}",
+        f"# optimal ({problem.objective}): {'dig to dump' if problem.payload else 'back to dig'}"
+        f" on {model.params.path.name}, {kind}, payload {problem.payload:.1f} kg, margin "
+        f"{problem.margin:g}",
         f"duration {solution.duration:.3f} s, energy from the {source} {solution.energy:.0f} J",
         f"a straight joint-space motion of the same duration: {plain:.0f} J "
         f"({_saved(plain, solution.energy)})",
@@ -332,23 +360,24 @@ def _saved(plain: float, spent: float) -> str:
     )
 
 
-def _checked(model: ExcavatorModel, solution: Any) -> str:
-    """The optimum tracked on the hydraulic circuit, held 0.5 s at its end: point 3's
-    distance from the dump pose then."""
+def _checked(model: ExcavatorModel, phases: list[tuple[Any, Any]]) -> str:
+    """The phases tracked on the hydraulic circuit, each payload in its phase, held 0.5 s
+    at the end: point 3's distance then from the last phase's end pose."""
     import numpy as np
 
     from excavator.analysis.actuation import hydraulic_simulation
     from excavator.analysis.simulation import Reference
     from excavator.kinematics.frames import link_poses
 
-    t, q, qd, qdd = solution.sample(1e-3, hold=0.5)
+    t, q, qd, qdd, payload = _joined(phases, 1e-3, hold=0.5)
     reference = Reference(1e-3, q, qd, qdd)
-    sim = hydraulic_simulation(model, 1e-3, t[-1], reference=reference)
+    sim = hydraulic_simulation(model, 1e-3, t[-1], reference=reference, payload=payload[1:])
     reached = link_poses(model.params, sim.run.states[-1:, :4])["bucket"][1][0]
     goal = link_poses(model.params, q[-1:])["bucket"][1][0]
+    pose = "dump pose" if len(phases) == 1 else "dig pose"
     return (
         "tracked on the hydraulic circuit: point 3 ends "
-        f"{1e3 * float(np.linalg.norm(reached - goal)):.1f} mm from the dump pose"
+        f"{1e3 * float(np.linalg.norm(reached - goal)):.1f} mm from the {pose}"
     )
 
 
