@@ -91,6 +91,7 @@ def test_the_circuit_tracks_the_least_time_motion_to_the_dump_pose(tmp_path, cap
         (["--dig", "9,0"], "--dig"),
         (["--truck-distance", "8"], "dump pose"),
         (["--objective", "energy"], "--duration"),
+        (["--machine", "exact", "--actuation", "electric"], "swing is fixed"),
         (["--intervals", "400", "--max-iter", "10000", "--time-budget", "60s"], "time budget"),
     ],
 )

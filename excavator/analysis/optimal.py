@@ -40,6 +40,7 @@ from typing import Any
 
 import numpy as np
 
+from excavator.analysis.ranges import ground_height
 from excavator.analysis.retiming import DEFAULT_MARGIN
 from excavator.dynamics.model import ExcavatorModel
 from excavator.electric.drive import Drive
@@ -47,6 +48,8 @@ from excavator.errors import ExcavatorError
 from excavator.frozen import Frozen
 from excavator.hydraulics.circuit import circuit_of
 from excavator.hydraulics.forces import areas, relief_force_limits
+from excavator.kinematics.inverse import boom_foot
+from excavator.machine.parameters import require_spatial, require_swing
 
 __all__ = [
     "MAX_INTERVALS",
@@ -57,7 +60,6 @@ __all__ = [
     "arm_pose",
     "dig_to_dump",
     "estimated_seconds",
-    "ground_of",
     "motion_energy",
     "node_values",
     "quasi_static_power",
@@ -220,17 +222,6 @@ OVER_THE_SIDE = 0.4
 """How far past the truck's side and above it the teeth dump (m): an assumption."""
 
 
-def ground_of(params: Any, what: str) -> float:
-    """The ground's height in frame I (m): the whole machine's, below its slew pin;
-    ExcavatorError, one line naming ``what``, without a whole_machine section."""
-    if params.whole_machine is None:
-        raise ExcavatorError(
-            f"{params.path.name}: {what} needs the whole_machine section (the ground under "
-            "the machine)"
-        )
-    return -float(params.whole_machine["swing_pin"][1])
-
-
 def dig_to_dump(
     model: ExcavatorModel, truck: Truck, dig: tuple[float, float] | None = None, **given: Any
 ) -> Problem:
@@ -238,7 +229,9 @@ def dig_to_dump(
     DIG_TEETH over the ground; bucket full at DIG_PITCH) to the dump pose, the teeth
     OVER_THE_SIDE past the ``truck``'s side and above it at DUMP_PITCH, with the model's
     payload; ``given``, the Problem's other fields."""
-    ground = ground_of(model.params, "optimise")
+    require_swing(model.params, "optimise (the engine's structure)")
+    require_spatial(model.params, "optimise (the engine's structure)")
+    ground = ground_height(model.params) + boom_foot(model.params)[1]  # in frame I
     teeth = dig or (DIG_TEETH[0], ground + DIG_TEETH[1])
     if teeth[1] < ground:
         raise ExcavatorError(f"--dig {teeth[0]:g},{teeth[1]:g}: the teeth are below the ground")
