@@ -219,3 +219,11 @@ def test_the_command_lines_caps_are_the_planners_own():
 
     assert planning.MAX_GRID == retiming.MAX_GRID
     assert planning.MAX_INTERVALS == optimal.MAX_INTERVALS
+
+
+def test_the_plot_of_a_retiming_is_a_png(tmp_path):
+    pytest.importorskip("matplotlib")
+    plot = tmp_path / "limits.png"
+    argv = ["retime", "--grid", "301", "--output", str(tmp_path / "r.csv"), "--plot", str(plot)]
+    assert main(argv) == 0
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

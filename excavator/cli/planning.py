@@ -84,6 +84,12 @@ def _retime_arguments(parser: argparse.ArgumentParser) -> None:
         default=1e-3,
         help="the written file's sample step (default: 0.001, what simulate follows)",
     )
+    parser.add_argument(
+        "--plot",
+        metavar="FILE.png",
+        type=Path,
+        help="the path speed and each binding limit's use along the retimed motion",
+    )
     options.output(parser)
 
 
@@ -114,6 +120,8 @@ def retime(args: argparse.Namespace, outputs: Outputs) -> Failures:
 
     from excavator.analysis import retiming
 
+    if args.plot is not None:
+        need_extra("matplotlib", "plot", "--plot")
     drive, model = drive_and_model(args, machine_model(args))
     if args.trajectory is None:
         path = retiming.move_joint_path(model)
@@ -126,6 +134,13 @@ def retime(args: argparse.Namespace, outputs: Outputs) -> Failures:
     limits = retiming.Limits(args.margin, drive, tip, pump)
     result = retiming.retime(model, path, limits, args.grid)
     _write_joints(outputs, args.output, *result.sample(args.dt))
+    if args.plot is not None:
+        from excavator.io.plots import plot_retimed
+
+        bound = {name: result.use[:, k] for k, name in enumerate(result.limits)}
+        uses = {name: bound[name] for name, *_ in result.binding()}
+        title = f"{result.path.name} retimed: {result.duration:.2f} s"
+        plot_retimed(result.t, result.sd, uses, title, outputs.open_binary(args.plot))
     _tell(args, _report(args, model, result))
     return ()
 

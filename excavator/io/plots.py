@@ -31,6 +31,7 @@ __all__ = [
     "plot_envelope",
     "plot_hydraulic",
     "plot_pareto",
+    "plot_retimed",
     "plot_stability",
     "plot_weighing",
 ]
@@ -226,6 +227,25 @@ def plot_weighing(report: dict[str, Any], target: Target) -> Target:
     return _save(fig, target)
 
 
+def plot_retimed(
+    t: np.ndarray, speed: np.ndarray, uses: dict[str, np.ndarray], title: str, target: Target
+) -> Target:
+    """A retimed path, as a PNG: above, its path speed (its own s per s) against time (s);
+    below, each binding limit's use of its derated value along it, ``uses`` by name."""
+    plt = _pyplot()
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
+    top.plot(t, speed, "k-", lw=1)
+    top.set(ylabel="path speed [1]", title=title)
+    for name, use in uses.items():
+        bottom.plot(t, 100 * use, lw=1, label=name)
+    bottom.axhline(100, color="k", lw=0.6, ls="--")
+    bottom.set(xlabel="t [s]", ylabel="use of the derated limit [%]", ylim=(0, 110))
+    bottom.legend(fontsize=7, loc="lower right")
+    for ax in (top, bottom):
+        ax.grid(alpha=0.3)
+    return _save(fig, target)
+
+
 def plot_pareto(front: np.ndarray, machine: str, target: Target) -> Target:
     """The least energy (kJ) against the duration (s) of the optimal dig-to-dump motions
     ``front`` (N, 2), as a PNG: each solve a point, joined in order."""
@@ -237,6 +257,7 @@ def plot_pareto(front: np.ndarray, machine: str, target: Target) -> Target:
         ylabel="least energy [kJ]",
         title=f"Energy against time, {machine}",
     )
+    ax.set_ylim(bottom=0)  # the whole energy: the front's shape at its true scale
     ax.grid(alpha=0.3)
     return _save(fig, target)
 
