@@ -201,7 +201,8 @@ def _optimise_arguments(parser: argparse.ArgumentParser) -> None:
         default=1000.0,
         help="joules one second of duration is worth, for --objective weighted (default 1000)",
     )
-    pair = options.numbers(2, options.number(lambda x: abs(x) <= 100, "m"), "two numbers X,Y")
+    within = options.number(lambda x: abs(x) <= 100, "a number of m within ±100")
+    pair = options.numbers(2, within, "two numbers X,Y in m")
     parser.add_argument(
         "--dig",
         metavar="X,Y",
