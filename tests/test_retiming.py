@@ -159,6 +159,7 @@ def test_electric_motors_keep_their_torque_and_speed(tmp_path):
         (["--margin", "1.5"], "(0, 1]"),
         (["--grid", "200000"], "--grid"),
         (["--pump-flow", "-3"], "--pump-flow"),
+        (["--pump-flow", "80", "--actuation", "electric"], "--pump-flow"),
     ],
 )
 def test_bad_options_get_one_line(argv, message, capsys):

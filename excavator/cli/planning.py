@@ -24,8 +24,7 @@ MAX_GRID = 100_001
 """Most grid points of a retiming (``excavator.analysis.retiming.MAX_GRID``)."""
 
 
-def _margin(text: str) -> float:
-    return options.number(lambda x: 0 < x <= 1, "a share in (0, 1]")(text)
+_margin = options.number(lambda x: 0 < x <= 1, "a share in (0, 1]")
 
 
 def _common(parser: argparse.ArgumentParser) -> None:
@@ -104,6 +103,10 @@ def drive_and_model(args: argparse.Namespace, model: ExcavatorModel) -> tuple[An
     from excavator.dynamics.model import load_model
     from excavator.electric.drive import drive_of
 
+    if args.pump_flow is not None:
+        raise ExcavatorError(
+            "--pump-flow is the hydraulic circuit's: not with --actuation electric"
+        )
     params = model.params
     if params.electric is None:
         from excavator.analysis.comparison import electric_variant
