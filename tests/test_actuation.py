@@ -11,6 +11,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 pytest.importorskip("casadi")
 
@@ -28,6 +30,7 @@ from excavator.engine.actuation import (
     build_hydraulic_engine,
     ros2,
     run_hydraulic,
+    structured_solve,
 )
 from excavator.hydraulics.circuit import circuit_of
 from excavator.hydraulics.flows import PRESLIDING, chamber_volumes, friction
@@ -601,3 +604,20 @@ def test_plot_draws_the_pressures_and_spools(tmp_path):
     assert main(["plot", "--actuation", "hydraulic", "--output", str(tmp_path)]) == 0
     for name in ("hydraulic_pressures.png", "hydraulic_spools.png"):
         assert (tmp_path / name).stat().st_size > 10_000
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.integers(2, 9))
+def test_structured_solve_is_numpys_solve(seed, size):
+    """Random sparse systems whose diagonal is full (as I - gamma h J's): the structured
+    solve (a diagonal block eliminated, its Schur complement factored) gives numpy's x."""
+    rng = np.random.default_rng(seed)
+    pattern = (rng.random((size, size)) < 0.3) | np.eye(size, dtype=bool)
+    values = np.where(pattern, rng.normal(size=(size, size)), 0.0) + 3 * np.eye(size)
+    symbol = ca.SX.sym("m", ca.Sparsity.triplet(size, size, *map(list, np.nonzero(pattern))))
+    rhs = ca.SX.sym("b", size)
+    solve = ca.Function("s", [symbol, rhs], [structured_solve(symbol)(rhs)])
+    b = rng.normal(size=size)
+    x = np.asarray(solve(ca.project(ca.DM(values), symbol.sparsity()), b)).ravel()
+    assert np.allclose(values @ x, b, atol=1e-9)
+    assert np.allclose(x, np.linalg.solve(values, b), atol=1e-9)

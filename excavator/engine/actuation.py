@@ -22,7 +22,7 @@ R(z) -> (2 gamma^2 - 4 gamma + 1) / (2 gamma^2) = 0 as z -> -infinity: L-stable,
 stiff modes are damped at any step instead of limiting it, and there is no Newton iteration
 whose convergence could fail. J is casadi's exact Jacobian in the joint rates, pressures and
 spools; the joint angles' columns are left out (a W-method: ``ros2``), and the whole step
-(controller, valves, pump, one QR, two solves) is generated as C with the rest of the
+(controller, valves, pump, one factorisation, two solves) is generated as C with the rest of the
 rollout, SUBSTEPS steps of dt / SUBSTEPS per control step. CVODES was
 the other candidate: it is variable-step and error-controlled, but runs outside generated
 code, with the controller between its calls. The ledger's power lines are integrated over
@@ -59,6 +59,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import partial
 from pathlib import Path
@@ -101,6 +102,7 @@ __all__ = [
     "rest_pressures",
     "ros2",
     "run_hydraulic",
+    "structured_solve",
 ]
 
 GAMMA = 1 + 1 / math.sqrt(2)
@@ -157,21 +159,52 @@ STATE = 25
 
 def ros2(f: Any, jacobian: Any, x: Any, h: Any, first: Any = None) -> Any:
     """One ROS2 step (module docstring) of x' = f(x) with the matrix ``jacobian(x)`` in M. M
-    is factored once (QR, as casadi's own solve does) for both stages.
+    is factored once (``structured_solve``) for both stages.
 
     ROS2 keeps order 2 for any matrix in place of df/dx (a W-method): expanding the stages,
     y1 = y + h f + h^2/2 f' f + O(h^3) whatever the matrix, its terms cancelling at h^2. So the
     hydraulic step passes df/dx without the columns of the joint angles, whose part (gravity's
     and the linkage's slow variation) is not stiff: the stiff coupling of the oil and the
     arm's inertia runs through the rates, the pressures and the spools, which it keeps."""
-    q, r = ca.qr(ca.SX.eye(x.shape[0]) - GAMMA * h * jacobian(x))
-
-    def solve(b: Any) -> Any:
-        return ca.solve(r, q.T @ b)
-
+    solve = structured_solve(ca.SX.eye(x.shape[0]) - GAMMA * h * jacobian(x))
     k1 = solve(f(x) if first is None else first)  # ``first``: f(x), where it is known
     k2 = solve(f(x + h * k1) - 2 * k1)
     return x + h * (1.5 * k1 + 0.5 * k2)
+
+
+def structured_solve(matrix: Any) -> Callable[[Any], Any]:
+    """The solution x of ``matrix`` x = b, as a function of b, the matrix factored once and
+    its structural zeros used: the unknowns whose rows and columns meet no other such
+    unknown's off the diagonal (here the joint angles, the spools, the bristles and a
+    load-sensing pump's line, a diagonal block E) are eliminated, and the Schur complement
+    S = A - B E^-1 C of the rest (the joint rates and the chamber pressures) is factored by
+    QR, as casadi's own solve does. A dense QR of the hydraulic step's 25 unknowns cost three
+    times the operations of the whole rest of a substep; this, a third of them."""
+    size = matrix.shape[0]
+    rows, cols = matrix.sparsity().get_triplet()
+    nonzero = np.zeros((size, size), dtype=bool)
+    nonzero[rows, cols] = True
+    easy: list[int] = []
+    for i in np.argsort(nonzero.sum(axis=1), kind="stable"):
+        if not (nonzero[i, easy].any() or nonzero[easy, i].any()):
+            easy.append(int(i))
+    easy.sort()
+    hard = [i for i in range(size) if i not in easy]
+    if not hard:
+        return lambda rhs: rhs / ca.diag(matrix)
+    a, b, c = matrix[hard, hard], matrix[hard, easy], matrix[easy, hard]
+    e = ca.diag(matrix[easy, easy])
+    q, r = ca.qr(a - b @ (c / ca.repmat(e, 1, len(hard))))
+
+    def solve(rhs: Any) -> Any:
+        inner = rhs[easy] / e
+        x_hard = ca.solve(r, q.T @ (rhs[hard] - b @ inner))
+        out = ca.SX(size, 1)
+        out[hard] = x_hard
+        out[easy] = inner - (c @ x_hard) / e
+        return out
+
+    return solve
 
 
 @dataclass(frozen=True)
@@ -338,7 +371,7 @@ def _step(plant: _Plant, substeps: int) -> Any:
     held = ca.if_else(closed > 0, closed_loop, spool)
     spooling = 2 * math.pi * plant.circuit.bandwidth * (held - x[16:20])
     first = ca.vertcat(drift[:16], spooling, drift[20:])  # x' at x under the held command
-    stiff = ca.horzcat(ca.SX.zeros(STATE, 4), ca.jacobian(f_s, s[4:]))  # W: see ros2
+    stiff = ca.horzcat(ca.SX(STATE, 4), ca.jacobian(f_s, s[4:]))  # W: ros2; 0s structural
     jacobian_of = ca.Function("jacobian", [s, u, m, f, y, *numbers], [stiff])
     observe_of = ca.Function("observe", [s, *numbers], [*plant.observe(s)])
 
@@ -361,7 +394,7 @@ def _step(plant: _Plant, substeps: int) -> Any:
     return ca.Function(
         "hydraulic_step",
         [x, q_ref, qd_ref, qdd_ref, spool, tip, payload, gain, closed, dt, soil, *numbers],
-        [state, energy, ca.vertcat(monitors, plant.soil_force(state, tip, soil))],
+        ca.cse([state, energy, ca.vertcat(monitors, plant.soil_force(state, tip, soil))]),
     )
 
 
