@@ -80,6 +80,7 @@ ROOMS = (
     ("the motion", "excavator.cli.motion"),
     ("actuation", "excavator.cli.actuators"),
     ("planning", "excavator.cli.planning"),
+    ("studies", "excavator.cli.studies"),
     ("the machine", "excavator.cli.machine"),
     ("limits", "excavator.cli.limits"),
     ("digging", "excavator.cli.digging"),

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import contextlib
 import fcntl
+import functools
 import hashlib
 import io
 import os
@@ -124,7 +125,19 @@ def compiled_functions(
         except OSError as error:  # a read-only or full cache: this run's private one
             library = fall_back(library.parent, error) / library.name
             _locked_compile(build, library, compiler, flags)
-    return {f: ca.external(f, str(library)) for f in names}, library
+    return {f: _external(f, str(library)) for f in names}, library
+
+
+@functools.cache
+def _external(name: str, library: str) -> Any:
+    """The function ``name`` of a compiled ``library``, loaded once per process: a study's
+    variants of one structure share it (its name holds its key, so a rebuilt library is
+    another)."""
+    return ca.external(name, library)
+
+
+COMPILED: list[Path] = []
+"""The libraries this process compiled (a study counts them)."""
 
 
 def _locked_compile(
@@ -139,6 +152,7 @@ def _locked_compile(
             return
         with quiet_stderr():  # casadi may warn as it builds and generates
             _compile(build(), library, compiler, flags)
+            COMPILED.append(library)
 
 
 def quiet_stderr() -> contextlib.AbstractContextManager[object]:

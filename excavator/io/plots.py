@@ -262,6 +262,21 @@ def plot_pareto(front: np.ndarray, machine: str, target: Target) -> Target:
     return _save(fig, target)
 
 
+def plot_study(
+    x: np.ndarray, y: np.ndarray, front: np.ndarray, labels: tuple[str, str], target: Target
+) -> Target:
+    """Two outputs of a study's variants against each other, as a PNG: every variant a dot,
+    its non-dominated ones (indices ``front``) marked and joined."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    ax.plot(x, y, ".", ms=3, color="0.6", label="variants")
+    ax.plot(x[front], y[front], "o-", ms=5, color="C3", label="non-dominated")
+    ax.set(xlabel=labels[0], ylabel=labels[1], title="Study: the non-dominated variants")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    return _save(fig, target)
+
+
 STABILITY_PLOT_NAMES = ("lift_chart.png", "stability_margin.png")
 """The files of ``plot_stability``, where the parameter file describes the whole machine."""
 

@@ -37,6 +37,7 @@ __all__ = [
     "default_parameter_file",
     "inertia_tensor",
     "load_parameters",
+    "parameters_from",
     "require_bucket",
     "require_circuit",
     "require_hydraulic",
@@ -467,8 +468,13 @@ def load_parameters(path: str | Path | None = None) -> Parameters:
     Raises ParameterError with one line naming the file, the field and the problem.
     """
     path = Path(path) if path is not None else default_parameter_file()
-    raw = read_yaml(path)
-    where = f"{path}: "
+    return parameters_from(read_yaml(path), path)
+
+
+def parameters_from(raw: dict[str, Any], path: Path) -> Parameters:
+    """The Parameters of a parameter file's mapping ``raw`` (as ``read_yaml`` gives it),
+    checked as ``load_parameters`` checks a file read from ``path``: a study's variant is one
+    (``excavator.studies``)."""
     try:
         if raw.get("schema") == PIN_SCHEMA:  # the machine as drawn: pins to the paper's form
             from excavator.machine.pin_form import pins_to_paper
@@ -476,7 +482,7 @@ def load_parameters(path: str | Path | None = None) -> Parameters:
             raw = pins_to_paper(raw)
         return _build(path, raw)
     except ParameterError as error:
-        raise ParameterError(where + str(error)) from None
+        raise ParameterError(f"{path}: {error}") from None
 
 
 def read_yaml(path: Path, what: str = "parameter file") -> dict[str, Any]:
