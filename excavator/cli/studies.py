@@ -167,7 +167,7 @@ def _run(study: Study, args: argparse.Namespace) -> Folder:
         if args.scheduler is not None:  # how many workers the cluster has, then the estimate
             _check_cost(study, variants, left, runner.workers)
         folder = Folder.open(args.output, study, variants, batch_size(variants, runner.workers))
-        with _bar(args, folder.rows_left()) as bar:
+        with _Bar(args, folder.rows_left()) as bar:
             done = run_study(study, folder, runner, bar)
     cpu = done.cpu / max(done.computed, 1)
     where = "in this process" if args.serial else f"on {runner.workers} worker(s)"
@@ -215,14 +215,14 @@ def _check_cost(study: Study, variants: int, left: int, workers: int) -> None:
         )
 
 
-class _bar:
+class _Bar:
     """The progress bar of the variants done and the time left, on a terminal's stderr."""
 
     def __init__(self, args: argparse.Namespace, total: int) -> None:
         self.shown = not args.quiet and sys.stderr.isatty()
         self.total, self.tqdm = total, None
 
-    def __enter__(self) -> _bar:
+    def __enter__(self) -> _Bar:
         if self.shown:
             from tqdm import tqdm
 
@@ -285,7 +285,8 @@ SWEEP = Command(
     _sweep_arguments,
     sweep,
     (
-        "excavator sweep digging --output digging --workers 2 --best bucket_breakout_N:max,arm_tearout_N:max",
+        "excavator sweep digging --output digging --workers 2 --best bucket_breakout_N:max,"
+        "arm_tearout_N:max",
         "excavator sweep study.yaml --output study --best pump_shaft_J,bucket_breakout_N:max",
         "excavator sweep study.yaml --output study --scheduler tcp://10.0.0.5:8786",
     ),

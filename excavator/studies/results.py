@@ -87,7 +87,9 @@ class Folder:
         try:
             path.mkdir(parents=True, exist_ok=True)
         except OSError as error:
-            raise ExcavatorError(f"--output {path}: cannot make the folder: {error.strerror}")
+            raise ExcavatorError(
+                f"--output {path}: cannot make the folder: {error.strerror}"
+            ) from None
         folder = cls(path, study, variants, batch, {})
         folder._write_manifest()
         return folder
