@@ -224,9 +224,30 @@ def identify(args: argparse.Namespace, outputs: Outputs) -> Failures:
     return write_text(outputs, args, fit_text(fit, seconds))
 
 
-def _weigh_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("log", metavar="LOG", type=Path, help="a log, one cycle per segment")
+def _fleet_arguments(parser: argparse.ArgumentParser) -> None:
+    """The logs (files, folders or glob patterns), ``--map`` and where a fleet runs."""
+    from excavator.cli.studies import runner_arguments
+
+    parser.add_argument(
+        "log",
+        metavar="LOG",
+        type=Path,
+        nargs="+",
+        help="logs: CSV, Parquet or ROS 2 MCAP files, folders of them or glob patterns "
+        "(quoted); more than one file is a fleet, written to --output FILE.parquet",
+    )
     options.params(parser)
+    parser.add_argument(
+        "--map",
+        metavar="FILE",
+        type=Path,
+        help="for MCAP logs: the mapping file of their topics, joints and fields (YAML)",
+    )
+    runner_arguments(parser)
+
+
+def _weigh_arguments(parser: argparse.ArgumentParser) -> None:
+    _fleet_arguments(parser)
     parser.add_argument(
         "--fit",
         metavar="FIT",
@@ -238,35 +259,58 @@ def _weigh_arguments(parser: argparse.ArgumentParser) -> None:
     options.output(parser)
 
 
-def weigh(args: argparse.Namespace, outputs: Outputs) -> Failures:
-    from excavator.dynamics.model import load_model
-    from excavator.identification.logs import load_log
-    from excavator.identification.weighing import Weigher
-    from excavator.io.fits import read_fit
-    from excavator.io.reports import weighing_report
+def _one_log(args: argparse.Namespace) -> Path | None:
+    """The log of a one-log run, or None for a fleet (module docstring of studies.fleet)."""
+    from excavator.io.log_files import expand_logs
 
-    model = load_model(args.params, "none")
-    log = load_log(args.log, model.params)
-    result = Weigher(model, read_fit(args.fit, model)).weigh(log)
-    cycles = [
-        {
-            "cycle": k,
-            "t_start_s": float(log.t[a]),
-            "payload_kg": float(m),
-            "standard_error_kg": float(e),
-            "quasistatic_kg": float(qs),
-        }
-        for k, ((a, _), m, e, qs) in enumerate(
-            zip(log.segments, result.mass, result.standard_error, result.quasistatic, strict=True),
-            start=1,
-        )
-    ]
-    return write_text(outputs, args, weighing_report(args.log.name, cycles, args.format))
+    logs = expand_logs(args.log)
+    one = len(args.log) == 1 and logs == args.log
+    if one:
+        return logs[0]
+    if args.output is None or args.output.suffix != ".parquet":
+        raise ExcavatorError(f"{len(logs)} logs are a fleet: its rows go to --output FILE.parquet")
+    args.logs = logs
+    return None
+
+
+def _fleet(args: argparse.Namespace, outputs: Outputs, command: str) -> Failures:
+    """Every log of a fleet as a task on the runner, its rows to one Parquet file."""
+    from excavator.cli.studies import runner_of
+
+    need_extra("pyarrow", "scale", f"excavator {command} over a fleet")
+    import pyarrow.parquet as pq
+
+    from excavator.studies.fleet import Fleet, fleet_table, tip_force_log, weigh_log
+
+    fleet = Fleet(args.params, args.fit, args.map, getattr(args, "payload_mass", 0.0))
+    task = weigh_log if command == "weigh" else tip_force_log
+    per_log: dict[Path, list[dict[str, Any]]] = {}
+    with runner_of(args) as runner:
+        for rows in runner.run(task, fleet, args.logs):
+            per_log[Path(rows[0]["log"])] = rows
+    rows = [row for log in args.logs for row in per_log[log]]
+    pq.write_table(fleet_table(command, rows), outputs.open_binary(args.output))
+    failed = sum(1 for row in rows if row["reason"])
+    say(f"{len(args.logs)} logs, {len(rows) - failed} cycles, {failed} logs with a reason")
+    return []
+
+
+def weigh(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    log_path = _one_log(args)
+    if log_path is None:
+        return _fleet(args, outputs, "weigh")
+    from excavator.io.reports import weighing_report
+    from excavator.studies.fleet import Fleet, weigh_log
+
+    rows = weigh_log(Fleet(args.params, args.fit, args.map), log_path)
+    if rows[0]["reason"]:
+        raise ExcavatorError(rows[0]["reason"])
+    cycles = [{k: v for k, v in row.items() if k not in ("log", "reason")} for row in rows]
+    return write_text(outputs, args, weighing_report(log_path.name, cycles, args.format))
 
 
 def _tip_force_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("log", metavar="LOG", type=Path, help="a log")
-    options.params(parser)
+    _fleet_arguments(parser)
     parser.add_argument(
         "--payload-mass",
         metavar="KG",
@@ -285,17 +329,20 @@ def _tip_force_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def tip_force(args: argparse.Namespace, outputs: Outputs) -> Failures:
+    log_path = _one_log(args)
+    if log_path is None:
+        return _fleet(args, outputs, "tip-force")
     import numpy as np
 
     from excavator.dynamics.model import load_model
-    from excavator.identification.logs import load_log
     from excavator.identification.tooth_force import tip_forces
     from excavator.io.fits import read_fit
+    from excavator.io.log_files import read_log
     from excavator.io.reports import tip_force_report
 
     model = load_model(args.params, "none")
     fit = None if args.fit is None else read_fit(args.fit, model)
-    log = load_log(args.log, model.params)
+    log = read_log(log_path, model.params, args.map)
     force = tip_forces(model, log, args.payload_mass, fit)
     table = np.column_stack([log.t, force, log.trusted.astype(float)])
     return write_text(outputs, args, tip_force_report(table, args.format))

@@ -31,7 +31,7 @@ import numpy as np
 
 from excavator.errors import ExcavatorError
 from excavator.frozen import Frozen
-from excavator.machine.csv_files import read_table
+from excavator.machine.csv_files import checked_columns, read_table
 from excavator.machine.parameters import Parameters
 
 __all__ = ["LOG_COLUMNS", "RATE_SIGMA", "Log", "flat_columns", "load_log", "log_of", "log_text"]
@@ -161,7 +161,9 @@ def load_log(path: Path, params: Parameters) -> Log:
 
 
 def log_of(column: dict[str, np.ndarray], params: Parameters, path: Path | str = "log") -> Log:
-    """The Log of columns by name (each (N,)), checked as ``load_log`` checks a file's."""
+    """The Log of columns by name (each (N,)), checked as ``load_log`` checks a file's
+    (``checked_columns``: the reader's rules, for columns of another format)."""
+    column = checked_columns(path, column, LOG_COLUMNS, RANGES, min_rows=20)
 
     def four(name: str) -> np.ndarray:
         return np.column_stack([column[f"{name}{k}"] for k in range(1, 5)])

@@ -25,7 +25,7 @@ from excavator.budget import require
 from excavator.errors import ExcavatorError
 from excavator.machine.text import read_text, short
 
-__all__ = ["Table", "read_table"]
+__all__ = ["Table", "checked_columns", "read_table"]
 
 
 @dataclass(frozen=True)
@@ -137,3 +137,37 @@ def read_table(
                 f"times must increase{step}"
             )
     return table
+
+
+def checked_columns(
+    path: Path | str,
+    columns: Mapping[str, np.ndarray],
+    required: Sequence[str],
+    ranges: Mapping[str, tuple[float, float]],
+    min_rows: int = 1,
+) -> dict[str, np.ndarray]:
+    """Columns read from another format (Parquet, MCAP) checked by the same rules and in the
+    same words as ``read_table``'s: the ``required`` names, no unknown one, equal lengths of
+    at least ``min_rows``, finite values within ``ranges``; "row" in place of "line"."""
+    missing = [c for c in required if c not in columns]
+    if missing:
+        raise ExcavatorError(f"{path}: missing column {missing[0]!r}")
+    unknown = [c for c in columns if c not in ranges]
+    if unknown:
+        raise ExcavatorError(f"{path}: unknown column {short(unknown[0])}")
+    out = {name: np.asarray(values, dtype=float) for name, values in columns.items()}
+    lengths = {len(v) for v in out.values()}
+    if len(lengths) != 1 or min(lengths) < min_rows:
+        raise ExcavatorError(f"{path}: {min(lengths)} rows: a log needs at least {min_rows}")
+    for name, values in out.items():
+        low, high = ranges[name]
+        bad = ~np.isfinite(values) | (values < low) | (values > high)
+        if bad.any():
+            i = int(np.argmax(bad))
+            what = (
+                "is not finite"
+                if not np.isfinite(values[i])
+                else (f"is out of range ({low:g} to {high:g})")
+            )
+            raise ExcavatorError(f"{path}: row {i + 1}, column {name}: {values[i]:g} {what}")
+    return out

@@ -148,7 +148,7 @@ def evaluate(study: Study, values: np.ndarray) -> tuple[list[float], str]:
     try:
         params = parameters_from(study.variant(values), study.machine)
         model = None
-        row = []
+        row: list[float] = []
         for name in study.outputs:
             output = OUTPUTS[name]
             if output.model and model is None:
