@@ -25,6 +25,7 @@ nav:
       - Hydraulic actuation: guide/hydraulic-actuation.md
       - Electric actuation: guide/electric-actuation.md
       - Planning a motion: guide/planning.md
+      - Studies and fleets: guide/studies.md
       - Simulation and control: guide/simulation.md
       - Conventions and assumptions: guide/conventions.md
       - How the numbers are checked: checks.md

@@ -171,13 +171,14 @@ def _run(study: Study, args: argparse.Namespace) -> Folder:
             done = run_study(study, folder, runner, bar)
     cpu = done.cpu / max(done.computed, 1)
     where = "in this process" if args.serial else f"on {runner.workers} worker(s)"
-    say(
-        f"{done.computed} variants computed ({variants - done.computed} before), "
-        f"{done.failed} with a reason, {where} in {done.wall:.1f} s: "
-        f"{done.computed / max(done.wall, 1e-9):.2f} variants/s, {cpu:.3f} CPU-s each; "
-        f"libraries compiled: {len(COMPILED) - before} here, {done.compiled} by the workers; "
-        f"results in {args.output}"
-    )
+    if not args.quiet:
+        say(
+            f"{done.computed} variants computed ({variants - done.computed} before), "
+            f"{done.failed} with a reason, {where} in {done.wall:.1f} s: "
+            f"{done.computed / max(done.wall, 1e-9):.2f} variants/s, {cpu:.3f} CPU-s each; "
+            f"libraries compiled: {len(COMPILED) - before} here, {done.compiled} by the "
+            f"workers; results in {args.output}"
+        )
     return folder
 
 
