@@ -55,7 +55,9 @@ class Estimate:
         self, pair: tuple[float, float], scale: Callable[[float], float], value: float
     ) -> float:
         (u1, u2), (y1, y2) = (scale(v) for v in self.size.pilot), pair
-        slope = max((y2 - y1) / (u2 - u1), 0.0)
+        slope = (y2 - y1) / (u2 - u1)
+        if slope <= 0:  # pilots out of order (a stall in the low one): the larger, proportionally
+            slope = y2 / u2 if u2 > 0 else 0.0
         return max(y2 + slope * (scale(value) - u2), 0.0)
 
     def time(self, value: float | None = None) -> float:

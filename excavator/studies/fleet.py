@@ -43,8 +43,9 @@ def _read(fleet: Fleet, log: Path) -> tuple[Any, Any, Any]:
     from excavator.io.log_files import read_log
 
     model = load_model(fleet.params, "none")
+    data = read_log(log, model.params, fleet.mapping)  # the log's own errors first
     fit = None if fleet.fit is None else read_fit(fleet.fit, model)
-    return model, fit, read_log(log, model.params, fleet.mapping)
+    return model, fit, data
 
 
 def weigh_log(fleet: Fleet, log: Path) -> list[dict[str, Any]]:
