@@ -28,6 +28,7 @@ from excavator.engine.actuation import (
     MONITORS,
     SUBSTEPS,
     build_hydraulic_engine,
+    householder,
     ros2,
     run_hydraulic,
     structured_solve,
@@ -606,18 +607,33 @@ def test_plot_draws_the_pressures_and_spools(tmp_path):
         assert (tmp_path / name).stat().st_size > 10_000
 
 
-@settings(max_examples=25, deadline=None)
-@given(st.integers(0, 2**32 - 1), st.integers(2, 9))
-def test_structured_solve_is_numpys_solve(seed, size):
-    """Random sparse systems whose diagonal is full (as I - gamma h J's): the structured
-    solve (a diagonal block eliminated, its Schur complement factored) gives numpy's x."""
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.integers(2, 9), st.integers(0, 3))
+def test_structured_solve_is_numpys_solve(seed, size, then):
+    """Random sparse systems whose diagonal is full (as I - gamma h J's), with or without a
+    second block: the structured solve (a diagonal block eliminated, then ``then``, each by
+    its Schur complement, Householder QR) gives numpy's x."""
     rng = np.random.default_rng(seed)
     pattern = (rng.random((size, size)) < 0.3) | np.eye(size, dtype=bool)
     values = np.where(pattern, rng.normal(size=(size, size)), 0.0) + 3 * np.eye(size)
     symbol = ca.SX.sym("m", ca.Sparsity.triplet(size, size, *map(list, np.nonzero(pattern))))
     rhs = ca.SX.sym("b", size)
-    solve = ca.Function("s", [symbol, rhs], [structured_solve(symbol)(rhs)])
+    second = tuple(int(i) for i in rng.choice(size, min(then, size), replace=False))
+    solve = ca.Function("s", [symbol, rhs], [structured_solve(symbol, second)(rhs)])
     b = rng.normal(size=size)
     x = np.asarray(solve(ca.project(ca.DM(values), symbol.sparsity()), b)).ravel()
     assert np.allclose(values @ x, b, atol=1e-9)
     assert np.allclose(x, np.linalg.solve(values, b), atol=1e-9)
+
+
+def test_householder_qr_is_orthogonal_and_triangular():
+    """Q^T applied to the identity is orthogonal, and Q R gives the matrix back."""
+    a = np.random.default_rng(3).normal(size=(7, 7))
+    m, b = ca.SX.sym("m", 7, 7), ca.SX.sym("b", 7)
+    reflect, r = householder(m)
+    qt = np.column_stack(
+        [np.asarray(ca.Function("q", [m, b], [reflect(b)])(a, e)).ravel() for e in np.eye(7)]
+    )
+    upper = np.asarray(ca.Function("r", [m], [r])(a))
+    assert np.allclose(qt @ qt.T, np.eye(7), atol=1e-12) and np.allclose(np.tril(upper, -1), 0)
+    assert np.allclose(qt.T @ upper, a, atol=1e-12)

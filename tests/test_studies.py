@@ -239,3 +239,52 @@ def test_non_dominated_is_the_brute_force_front(points):
             assert i not in kept
         else:
             assert i in kept or twin  # of equal points, one is kept
+
+
+CHEAP = """schema: excavator-study/1
+machine: paper
+parameters:
+  cylinders.stick.bore: {range: [50, 70]}
+  cylinders.bucket.bore: {range: [50, 70]}
+design: {kind: lhs, samples: SAMPLES, seed: 7}
+outputs: [digging]
+"""
+
+
+def test_ten_thousand_cheap_variants_on_two_workers(tmp_path, capsys):
+    """10^4 variants (digging forces only) in batches of 1000: every row, once, and each
+    force rises with its bore as relief pressure times area says (F ~ D^2)."""
+    study = _study(tmp_path, CHEAP.replace("SAMPLES", "10000"))
+    out = tmp_path / "o"
+    assert main(["sweep", str(study), "--output", str(out), "--workers", "2", "--quiet"]) == 0
+    assert len(list(out.glob("part-*.parquet"))) == 10
+    rows = _rows(out)
+    assert rows["variant"] == list(range(10_000)) and not any(rows["reason"])
+    bucket = np.array(rows["cylinders.bucket.bore"])
+    breakout = np.array(rows["bucket_breakout_N"])
+    assert np.allclose(breakout / bucket**2, breakout[0] / bucket[0] ** 2, rtol=1e-12)
+    strata = np.floor((bucket - 50) / 20 * 10_000)  # a Latin hypercube: one sample per stratum
+    assert sorted(strata) == list(range(10_000))
+
+
+def _peak_rss(tmp_path, samples):
+    """The client's peak resident memory (kB) over a study of ``samples`` cheap variants on
+    two workers, measured in its own process."""
+    study = _study(tmp_path, CHEAP.replace("SAMPLES", str(samples)), f"s{samples}.yaml")
+    code = (
+        "import resource, sys; from excavator.cli import main; "
+        f"code = main(['sweep', {str(study)!r}, '--output', {str(tmp_path / str(samples))!r}, "
+        "'--workers', '2', '--quiet', '--time-budget', 'none']); "
+        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss); sys.exit(code)"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr[-2000:]
+    return int(result.stdout.split()[-1])
+
+
+@pytest.mark.slow
+def test_the_clients_memory_is_flat_in_the_number_of_variants(tmp_path):
+    """From 10^4 to 10^5 variants the client's peak RSS grows by at most 50 MB: it holds the
+    design (16 bytes a variant here) and a few batches, never the results."""
+    small, large = _peak_rss(tmp_path, 10_000), _peak_rss(tmp_path, 100_000)
+    assert large - small <= 50 * 1024, (small, large)

@@ -343,7 +343,7 @@ def _hydraulic_rows(model: ExcavatorModel, repeats: int) -> list[Row]:
     try:
         from excavator.analysis.actuation import hydraulic_simulation
         from excavator.engine import build_engine, rollout
-        from excavator.engine.actuation import build_hydraulic_engine
+        from excavator.engine.actuation import build_hydraulic_engine, run_hydraulic
     except ImportError:
         return []
     if model.params.hydraulics is None:
@@ -354,7 +354,18 @@ def _hydraulic_rows(model: ExcavatorModel, repeats: int) -> list[Row]:
     engine, m = build_engine(model), model.payload_mass
     x0 = np.concatenate([reference.q[0], np.zeros(4)])
     forced = partial(rollout, engine, reference, x0, steps, m, m, 400.0, 40.0)
+    hydraulic = build_hydraulic_engine(model)
+    rest = hydraulic_simulation(model, 1e-3, 1e-3).run.states[0]
+    stepped = partial(run_hydraulic, hydraulic, reference, rest, steps, m)
     return [
+        _paired(
+            "hydraulic",
+            "the hydraulic step alone, compiled (baseline: the force-driven compiled step)",
+            steps,
+            stepped,
+            forced,
+            repeats,
+        ),
         _paired(
             "hydraulic",
             f"move under hydraulic actuation, {HYDRAULIC_SECONDS:g} s, compiled "
@@ -474,6 +485,7 @@ def benchmark(
         "hydraulic": lambda: _hydraulic_rows(model, repeats),
         "electric": lambda: _electric_rows(model, repeats),
         "plan": lambda: _plan_rows(model, repeats),
+        "sweep": lambda: _sweep_rows(max(1, repeats // 3)),
         "estimate": lambda: _estimate_rows(pipeline_samples, grid),
     }
     chosen = [stage for name, stage in stages.items() if only in (None, name)]
@@ -491,6 +503,7 @@ SECTIONS = (
     "hydraulic",
     "electric",
     "plan",
+    "sweep",
     "estimate",
 )
 """What ``excavator bench --only`` can measure alone."""
@@ -530,6 +543,70 @@ def _plan_rows(model: ExcavatorModel, repeats: int) -> list[Row]:
             max(1, repeats // 3),
         ),
     ]
+
+
+SWEEP_STUDY = """schema: excavator-study/1
+machine: paper
+parameters:
+  cylinders.boom.bore: {range: [60, 80]}
+  hydraulics.pump.displacement: {range: [14, 22]}
+  links.boom.mass: {range: [150, 200]}
+design: {kind: lhs, samples: 100, seed: 1}
+outputs: [hydraulic_move]
+"""
+"""100 hydraulic moves that differ only in a bore, the pump and a mass: one structure."""
+
+
+def _sweep_rows(repeats: int) -> list[Row]:
+    """A study of 100 hydraulic moves (SWEEP_STUDY) on a local cluster of one worker, its
+    start included, against the same variants in a loop in this process (the runner's
+    overhead), and on two workers against one (the speed-up)."""
+    try:
+        import distributed  # noqa: F401
+        import pyarrow  # noqa: F401
+    except ImportError:  # the [scale] extra is not installed
+        return []
+    from excavator.machine.catalogue import machine_file
+    from excavator.studies.design import read_study
+    from excavator.studies.outputs import OUTPUTS
+    from excavator.studies.results import Folder
+    from excavator.studies.runner import Runner
+    from excavator.studies.sweep import batch_size, pilot_seconds, run_study
+
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "study.yaml"
+        path.write_text(SWEEP_STUDY, encoding="utf-8")
+        study = read_study(path, machine_file, tuple(OUTPUTS))
+        pilot_seconds(study)  # compiled (or loaded) before the clock starts
+        runs = iter(range(10**6))
+
+        def on(runner: Runner) -> None:
+            out = Path(folder) / f"run{next(runs)}"
+            with runner:
+                batch = batch_size(study.size(), runner.workers)
+                run_study(study, Folder.open(out, study, study.size(), batch), runner, id)
+
+        serial = partial(on, Runner(serial=True))
+        one, two = partial(on, Runner(workers=1)), partial(on, Runner(workers=2))
+        return [
+            _paired(
+                "sweep",
+                "100 hydraulic moves on a local cluster of 1 worker, its start included "
+                "(baseline: a loop in this process)",
+                100,
+                one,
+                serial,
+                repeats,
+            ),
+            _paired(
+                "sweep",
+                "the same on 2 workers (baseline: 1 worker)",
+                100,
+                two,
+                one,
+                repeats,
+            ),
+        ]
 
 
 def _estimate_rows(samples: int, grid: int) -> list[Row]:
@@ -601,8 +678,8 @@ def baselines_note(rows: list[Row]) -> str:
         "its static states; start-up, python -c 'import pinocchio'; engine, 4 pin.aba + 1 "
         "pin.rnea per step from Python, on the same states; compile, loading the cached "
         "library; hydraulic and electric, the force-driven move on the compiled engine; "
-        "estimate, the run "
-        "it estimates. A hydraulic row's simulated seconds per wall second are 1e-3 / (per "
+        "sweep, the same study in a loop in this process, then on one worker; estimate, the "
+        "run it estimates. A hydraulic row's simulated seconds per wall second are 1e-3 / (per "
         "item [s]).\n"
         "Medians of the repeats; x baseline is the median of the paired ratios. "
         f"numpy {np.__version__}, pinocchio {pin.__version__}.\n"

@@ -99,6 +99,7 @@ __all__ = [
     "HydraulicEngine",
     "HydraulicRun",
     "build_hydraulic_engine",
+    "householder",
     "rest_pressures",
     "ros2",
     "run_hydraulic",
@@ -155,9 +156,13 @@ PRESSURE_FEEDBACK = 0.5
 makes up in one control step (module docstring): 0 < alpha < 1 keeps the sampled loop stable
 at any bulk modulus, and it damps the arm's oscillation on its oil."""
 STATE = 25
+RATES = (4, 5, 6, 7)
+"""The joint rates' places in the state: the second block of ``structured_solve``."""
 
 
-def ros2(f: Any, jacobian: Any, x: Any, h: Any, first: Any = None) -> Any:
+def ros2(
+    f: Any, jacobian: Any, x: Any, h: Any, first: Any = None, then: tuple[int, ...] = ()
+) -> Any:
     """One ROS2 step (module docstring) of x' = f(x) with the matrix ``jacobian(x)`` in M. M
     is factored once (``structured_solve``) for both stages.
 
@@ -166,42 +171,100 @@ def ros2(f: Any, jacobian: Any, x: Any, h: Any, first: Any = None) -> Any:
     hydraulic step passes df/dx without the columns of the joint angles, whose part (gravity's
     and the linkage's slow variation) is not stiff: the stiff coupling of the oil and the
     arm's inertia runs through the rates, the pressures and the spools, which it keeps."""
-    solve = structured_solve(ca.SX.eye(x.shape[0]) - GAMMA * h * jacobian(x))
+    solve = structured_solve(ca.SX.eye(x.shape[0]) - GAMMA * h * jacobian(x), then)
     k1 = solve(f(x) if first is None else first)  # ``first``: f(x), where it is known
     k2 = solve(f(x + h * k1) - 2 * k1)
     return x + h * (1.5 * k1 + 0.5 * k2)
 
 
-def structured_solve(matrix: Any) -> Callable[[Any], Any]:
+def householder(matrix: Any) -> tuple[Callable[[Any], Any], Any]:
+    """The QR factorisation of a square ``matrix`` by Householder reflections (Golub and Van
+    Loan, Matrix Computations, 4th ed., algorithm 5.2.1): Q^T as a function of b and the upper
+    triangle R. Backward stable, and two thirds of modified Gram-Schmidt's operations
+    (casadi's ``qr``) on a dense matrix: 4 n^3 / 3 against 2 n^3."""
+    n = matrix.shape[0]
+    r = ca.SX(matrix)
+    reflectors = []
+    for k in range(n - 1):
+        x = r[k:, k]
+        norm = ca.norm_2(x)
+        v = ca.vertcat(x[0] + ca.if_else(x[0] >= 0, norm, -norm), x[1:])
+        beta = 2 / ca.dot(v, v)
+        r[k:, k:] = r[k:, k:] - (beta * v) @ (v.T @ r[k:, k:])
+        reflectors.append((k, v, beta))
+
+    def apply(b: Any) -> Any:
+        b = ca.SX(b)
+        for k, v, beta in reflectors:
+            b[k:] = b[k:] - (beta * ca.dot(v, b[k:])) * v
+        return b
+
+    return apply, ca.triu(r)
+
+
+def structured_solve(matrix: Any, then: tuple[int, ...] = ()) -> Callable[[Any], Any]:
     """The solution x of ``matrix`` x = b, as a function of b, the matrix factored once and
-    its structural zeros used: the unknowns whose rows and columns meet no other such
-    unknown's off the diagonal (here the joint angles, the spools, the bristles and a
-    load-sensing pump's line, a diagonal block E) are eliminated, and the Schur complement
-    S = A - B E^-1 C of the rest (the joint rates and the chamber pressures) is factored by
-    QR, as casadi's own solve does. A dense QR of the hydraulic step's 25 unknowns cost three
-    times the operations of the whole rest of a substep; this, a third of them."""
+    its structure used, by block elimination (Schur complements):
+
+    1. the unknowns whose rows and columns meet no other such unknown's off the diagonal
+       (here the joint angles, the spools, the bristles and a load-sensing pump's line: a
+       diagonal block) are eliminated, found from the sparsity;
+    2. then the unknowns ``then`` (here the joint rates, whose block is I + gamma h times the
+       arm's damping: never singular), factored by Householder QR;
+    3. and the rest (the chamber pressures) by Householder QR.
+
+    A dense QR of the hydraulic step's 25 unknowns cost three times the operations of the
+    whole rest of a substep; this, a fifth of them."""
     size = matrix.shape[0]
     rows, cols = matrix.sparsity().get_triplet()
     nonzero = np.zeros((size, size), dtype=bool)
     nonzero[rows, cols] = True
     easy: list[int] = []
     for i in np.argsort(nonzero.sum(axis=1), kind="stable"):
-        if not (nonzero[i, easy].any() or nonzero[easy, i].any()):
+        if not (nonzero[i, easy].any() or nonzero[easy, i].any() or i in then):
             easy.append(int(i))
     easy.sort()
     hard = [i for i in range(size) if i not in easy]
     if not hard:
         return lambda rhs: rhs / ca.diag(matrix)
-    a, b, c = matrix[hard, hard], matrix[hard, easy], matrix[easy, hard]
-    e = ca.diag(matrix[easy, easy])
-    q, r = ca.qr(a - b @ (c / ca.repmat(e, 1, len(hard))))
+    diagonal = ca.diag(matrix[easy, easy])
+
+    def rest(schur: Any) -> Callable[[Any], Any]:
+        first = [hard.index(i) for i in then]
+        others = [k for k in range(len(hard)) if k not in first]
+        if not first or not others:
+            return _dense(schur)
+        return _eliminated(schur, first, others, _dense(schur[first, first]), _dense)
+
+    return _eliminated(matrix, easy, hard, lambda b: b / diagonal, rest)
+
+
+def _dense(matrix: Any) -> Callable[[Any], Any]:
+    """The solve of a dense ``matrix``, factored once by Householder QR."""
+    reflect, r = householder(matrix)
+    return lambda b: ca.solve(r, reflect(b))
+
+
+def _eliminated(
+    matrix: Any,
+    first: list[int],
+    rest: list[int],
+    solve_first: Callable[[Any], Any],
+    factor_rest: Callable[[Any], Callable[[Any], Any]],
+) -> Callable[[Any], Any]:
+    """The solve of ``matrix`` = [[A, B], [C, D]] (A on the unknowns ``first``, solved by
+    ``solve_first``) by the Schur complement S = D - C A^-1 B, factored by ``factor_rest``:
+    u = A^-1 b_1, x_2 = S^-1 (b_2 - C u), x_1 = u - A^-1 B x_2."""
+    b, c = matrix[first, rest], matrix[rest, first]
+    a_inv_b = ca.horzcat(*(solve_first(b[:, j]) for j in range(len(rest))))
+    solve_rest = factor_rest(matrix[rest, rest] - c @ a_inv_b)
 
     def solve(rhs: Any) -> Any:
-        inner = rhs[easy] / e
-        x_hard = ca.solve(r, q.T @ (rhs[hard] - b @ inner))
-        out = ca.SX(size, 1)
-        out[hard] = x_hard
-        out[easy] = inner - (c @ x_hard) / e
+        u = solve_first(rhs[first])
+        x_rest = solve_rest(rhs[rest] - c @ u)
+        out = ca.SX(matrix.shape[0], 1)
+        out[rest] = x_rest
+        out[first] = u - a_inv_b @ x_rest
         return out
 
     return solve
@@ -387,7 +450,7 @@ def _step(plant: _Plant, substeps: int) -> Any:
     h, state, energy = dt / substeps, x, ca.SX.zeros(len(LINES))
     before, _ = observe(state)
     for substep in range(substeps):
-        state = ros2(rate, jacobian, state, h, first if substep == 0 else None)
+        state = ros2(rate, jacobian, state, h, first if substep == 0 else None, RATES)
         now, monitors = observe(state)
         energy += h / 2 * (before + now)
         before = now
