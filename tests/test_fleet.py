@@ -179,3 +179,22 @@ def test_a_fleet_goes_to_parquet_and_a_bad_log_is_its_row(fleet, tmp_path, capsy
     assert main([*args, "--output", str(tmp_path / "f.parquet")]) == 0
     table = pq.read_table(tmp_path / "f.parquet").to_pydict()
     assert len(table["log"]) == 4 and "missing column 'q2'" in table["reason"][-1]
+
+
+def test_tip_force_over_a_fleet_gives_each_cycles_peak_of_the_one_log_command(fleet, tmp_path):
+    """The fleet's peak tip force per cycle is the largest trusted sample of the one-log
+    command's table for that log."""
+    logs = sorted((fleet / "logs").glob("cycle0[0-3].csv"))
+    out = tmp_path / "tips.parquet"
+    args = ["tip-force", *map(str, logs), "--payload-mass", "40", "--output", str(out)]
+    assert main([*args, "--serial"]) == 0
+    table = pq.read_table(out).to_pydict()
+    assert table["log"] == [str(p) for p in logs] and not any(table["reason"])
+    for log, peak in zip(logs, table["peak_force_N"], strict=True):
+        one = tmp_path / f"{log.stem}.csv"
+        assert main(["tip-force", str(log), "--payload-mass", "40", "--output", str(one)]) == 0
+        header = one.read_text().splitlines()[0].split(",")
+        values = np.loadtxt(one, delimiter=",", skiprows=1)
+        trusted = values[:, header.index("trusted")] > 0
+        force = np.linalg.norm(values[:, [header.index(f"f{a}") for a in "xyz"]], axis=1)
+        assert peak == pytest.approx(force[trusted].max(), rel=1e-6)

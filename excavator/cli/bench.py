@@ -558,9 +558,11 @@ outputs: [hydraulic_move]
 
 
 def _sweep_rows(repeats: int) -> list[Row]:
-    """A study of 100 hydraulic moves (SWEEP_STUDY) on a local cluster of one worker, its
-    start included, against the same variants in a loop in this process (the runner's
-    overhead), and on two workers against one (the speed-up)."""
+    """A study of 100 hydraulic moves (SWEEP_STUDY) on a local cluster of one worker against
+    the same variants in a loop in this process (the runner's overhead), and on two workers
+    against one (the speed-up); each cluster started, and its workers warmed by one variant,
+    before the clock starts (a cluster's start is a fixed cost of about 1.5 s here, and a
+    worker's first variant imports Pinocchio and casadi)."""
     try:
         import distributed  # noqa: F401
         import pyarrow  # noqa: F401
@@ -582,31 +584,44 @@ def _sweep_rows(repeats: int) -> list[Row]:
 
         def on(runner: Runner) -> None:
             out = Path(folder) / f"run{next(runs)}"
-            with runner:
-                batch = batch_size(study.size(), runner.workers)
-                run_study(study, Folder.open(out, study, study.size(), batch), runner, id)
+            batch = batch_size(study.size(), runner.workers)
+            run_study(study, Folder.open(out, study, study.size(), batch), runner, _ignore)
 
-        serial = partial(on, Runner(serial=True))
-        one, two = partial(on, Runner(workers=1)), partial(on, Runner(workers=2))
-        return [
-            _paired(
-                "sweep",
-                "100 hydraulic moves on a local cluster of 1 worker, its start included "
-                "(baseline: a loop in this process)",
-                100,
-                one,
-                serial,
-                repeats,
-            ),
-            _paired(
-                "sweep",
-                "the same on 2 workers (baseline: 1 worker)",
-                100,
-                two,
-                one,
-                repeats,
-            ),
-        ]
+        def timed(workers: int) -> float:
+            """The study's seconds in this process (0) or on a local cluster of
+            ``workers``, started and each worker warmed by a pilot variant before the clock."""
+            runner = Runner(serial=True) if workers == 0 else Runner(workers=workers)
+            with runner:
+                list(runner.run(pilot_seconds_of, study, range(workers)))
+                return _seconds(partial(on, runner))
+
+        times = [[timed(n) for n in (0, 1, 2)] for _ in range(repeats)]
+    serial, one, two = zip(*times, strict=True)
+    return [
+        _row(
+            "100 hydraulic moves on a local cluster of 1 worker (baseline: a loop in this process)",
+            one,
+            serial,
+        ),
+        _row("the same on 2 workers (baseline: 1 worker)", two, one),
+    ]
+
+
+def _ignore(count: int) -> None:
+    """No progress bar in a benchmark."""
+
+
+def _row(name: str, ours: tuple[float, ...], theirs: tuple[float, ...]) -> Row:
+    """A sweep row of paired times, as ``_paired`` makes them."""
+    ratio = statistics.median(a / b for a, b in zip(ours, theirs, strict=True))
+    return Row("sweep", name, 100, statistics.median(ours), statistics.median(theirs), ratio)
+
+
+def pilot_seconds_of(study: Any, _: int) -> float:
+    """A worker's warm-up: one pilot variant (``pilot_seconds``)."""
+    from excavator.studies.sweep import pilot_seconds
+
+    return pilot_seconds(study)
 
 
 def _estimate_rows(samples: int, grid: int) -> list[Row]:

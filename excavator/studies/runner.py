@@ -59,7 +59,13 @@ class Runner:
         import dask
         from distributed import Client, LocalCluster
 
-        dask.config.set({"distributed.worker.daemon": False, "logging.distributed": "error"})
+        dask.config.set(
+            {
+                "distributed.worker.daemon": False,
+                "distributed.worker.profile.enabled": False,  # its stack sampling: 20 % of a task
+                "logging.distributed": "error",
+            }
+        )
         if self.scheduler is not None:
             try:
                 self.client = Client(self.scheduler, timeout=CONNECT_TIMEOUT)
@@ -79,6 +85,7 @@ class Runner:
             dashboard_address=f"{LOOPBACK}:8787" if self.dashboard else None,
             silence_logs=50,
             env={"OMP_NUM_THREADS": "1"},
+            memory_limit=0,  # no nanny polling the workers' memory: the package budgets its own
         )
         self.client = Client(self.cluster)
         return self
