@@ -63,6 +63,13 @@ class Runner:
             {
                 "distributed.worker.daemon": False,
                 "distributed.worker.profile.enabled": False,  # its stack sampling: 20 % of a task
+                # Dask's MALLOC_TRIM_THRESHOLD_ fixes glibc's mmap threshold: every array over
+                # 128 kB is then mapped and unmapped, and a hydraulic variant took 18 % more CPU
+                "distributed.nanny.pre-spawn-environ": {
+                    "OMP_NUM_THREADS": 1,
+                    "MKL_NUM_THREADS": 1,
+                    "OPENBLAS_NUM_THREADS": 1,
+                },
                 "logging.distributed": "error",
             }
         )
