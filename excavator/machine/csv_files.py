@@ -18,6 +18,7 @@ import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -53,14 +54,20 @@ class Table:
         return at if column is None else f"{at}, column {column}"
 
 
+def _names(where: str, names: Sequence[str], required: Sequence[str], known: Any) -> None:
+    """One line (prefixed ``where``) for a ``required`` column missing from ``names``, or one
+    of ``names`` not ``known``."""
+    missing = [c for c in required if c not in names]
+    if missing:
+        raise ExcavatorError(f"{where}: missing column {missing[0]!r}")
+    unknown = [c for c in names if c not in known]
+    if unknown:
+        raise ExcavatorError(f"{where}: unknown column {short(unknown[0])}")
+
+
 def _header(path: Path, line: str, required: Sequence[str], known: set[str]) -> list[str]:
     header = [c.strip() for c in line.split(",")]
-    missing = [c for c in required if c not in header]
-    if missing:
-        raise ExcavatorError(f"{path}: line 1: missing column {missing[0]!r}")
-    unknown = [c for c in header if c not in known]
-    if unknown:
-        raise ExcavatorError(f"{path}: line 1: unknown column {short(unknown[0])}")
+    _names(f"{path}: line 1", header, required, known)
     if len(set(header)) != len(header):
         twice = next(c for c in header if header.count(c) > 1)
         raise ExcavatorError(f"{path}: line 1: column {short(twice)} twice")
@@ -149,12 +156,7 @@ def checked_columns(
     """Columns read from another format (Parquet, MCAP) checked by the same rules and in the
     same words as ``read_table``'s: the ``required`` names, no unknown one, equal lengths of
     at least ``min_rows``, finite values within ``ranges``; "row" in place of "line"."""
-    missing = [c for c in required if c not in columns]
-    if missing:
-        raise ExcavatorError(f"{path}: missing column {missing[0]!r}")
-    unknown = [c for c in columns if c not in ranges]
-    if unknown:
-        raise ExcavatorError(f"{path}: unknown column {short(unknown[0])}")
+    _names(str(path), list(columns), required, ranges)
     out = {name: np.asarray(values, dtype=float) for name, values in columns.items()}
     lengths = {len(v) for v in out.values()}
     if len(lengths) != 1 or min(lengths) < min_rows:

@@ -120,7 +120,8 @@ class Runner:
             return
         from distributed import as_completed
 
-        sent = self.client.scatter(shared, broadcast=True)
+        # a key of its own: the same study scattered again as its last copy was released hung
+        sent = self.client.scatter(shared, broadcast=True, hash=False)
         pending = iter(items)
         window = as_completed()
         for item in _take(pending, WINDOW * self.workers):
