@@ -198,3 +198,49 @@ def test_tip_force_over_a_fleet_gives_each_cycles_peak_of_the_one_log_command(fl
         trusted = values[:, header.index("trusted")] > 0
         force = np.linalg.norm(values[:, [header.index(f"f{a}") for a in "xyz"]], axis=1)
         assert peak == pytest.approx(force[trusted].max(), rel=1e-6)
+
+
+def test_an_mcap_log_beyond_the_decompressed_cap_is_one_line(fleet, tmp_path, capsys, monkeypatch):
+    """The cap is read from the file's chunk index before any message is decoded."""
+    import excavator.io.log_files as log_files
+
+    (tmp_path / "map.yaml").write_text(MAP)
+    _mcap(tmp_path / "log.mcap", _columns(fleet / "logs" / "cycle02.csv"))
+    monkeypatch.setattr(log_files, "MAX_LOG_BYTES", 1 << 10)
+    args = ["weigh", str(tmp_path / "log.mcap"), "--fit", str(fleet / "fit.json")]
+    assert main([*args, "--map", str(tmp_path / "map.yaml")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "MiB decompressed, over the 0.0 MiB a log may have" in err[0]
+
+
+def test_pressures_without_header_stamps_are_one_line(fleet, tmp_path, capsys):
+    """A pressure topic of std_msgs/Float64MultiArray has no header: no time to read."""
+    columns = _columns(fleet / "logs" / "cycle03.csv")
+    path = tmp_path / "log.mcap"
+    with open(path, "wb") as stream:
+        writer = Writer(stream)
+        joints = writer.register_msgdef("sensor_msgs/msg/JointState", JOINT_STATE)
+        array = writer.register_msgdef("std_msgs/msg/Float64", "float64 data")
+        for i, ti in enumerate(columns["t"][:50]):
+            stamp = {"sec": int(ti), "nanosec": round((ti - int(ti)) * 1e9)}
+            q = [float(np.degrees(columns[f"q{k}"][i])) for k in range(1, 5)]
+            state = {"header": {"stamp": stamp, "frame_id": ""}, "name": JOINTS, "position": q}
+            writer.write_message("/joint_states", joints, state | {"velocity": [], "effort": []})
+            writer.write_message("/cylinder_pressures", array, {"data": 1.0})
+        writer.finish()
+    mapping = MAP.replace(
+        '"cap[0]", "cap[1]", "cap[2]", "cap[3]", "rod[0]", "rod[1]", "rod[2]", "rod[3]"',
+        ", ".join(["data"] * 8),
+    )
+    (tmp_path / "map.yaml").write_text(mapping)
+    args = [
+        "weigh",
+        str(path),
+        "--fit",
+        str(fleet / "fit.json"),
+        "--map",
+        str(tmp_path / "map.yaml"),
+    ]
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "messages without header stamps" in err[0]

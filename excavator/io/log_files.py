@@ -163,6 +163,8 @@ def _mcap_columns(path: Path, mapping: dict[str, Any]) -> dict[str, np.ndarray]:
             samples: dict[str, list[Any]] = {topic: [] for topic in topics}
             for _, channel, _, message in reader.iter_decoded_messages(topics=topics):
                 samples[channel.topic].append(message)
+    except ExcavatorError:
+        raise
     except OSError as error:
         raise ExcavatorError(f"{path}: cannot read: {error.strerror}") from None
     except (McapError, EOFError, ValueError, KeyError, IndexError) as error:
@@ -185,8 +187,8 @@ def _check_size(path: Path, reader: Any) -> None:
     size = sum(index.uncompressed_size for index in summary.chunk_indexes)
     if size > MAX_LOG_BYTES:
         raise ExcavatorError(
-            f"{path}: {size / 2**20:.0f} MiB decompressed, over the {MAX_LOG_BYTES >> 20} MiB a "
-            "log may have"
+            f"{path}: {size / 2**20:.1f} MiB decompressed, over the {MAX_LOG_BYTES / 2**20:.1f} "
+            "MiB a log may have"
         )
     messages = summary.statistics.message_count if summary.statistics else 0
     require(messages * BYTES_PER_ROW, f"{path}: a log of {messages:,} messages")
