@@ -21,7 +21,11 @@ On x' = lambda x its stability function is R(z) = 1 + z + z^2/2 + O(z^3) (second
 R(z) -> (2 gamma^2 - 4 gamma + 1) / (2 gamma^2) = 0 as z -> -infinity: L-stable, so the oil's
 stiff modes are damped at any step instead of limiting it, and there is no Newton iteration
 whose convergence could fail. J is casadi's exact Jacobian in the joint rates, pressures and
-spools; the joint angles' columns are left out (a W-method: ``ros2``), and the whole step
+spools; the joint angles' columns are left out (a W-method: ``ros2``), and the rows of the
+joint accelerations are taken at the control step's start for all its substeps (they change
+with the arm's pose, slowly; the oil's rows, stiff and fast, are taken at each substep: with
+every row at the start, halving the step moved the peak pressures by 0.14 %, with these rows
+alone by 0.075 %, as with none), and the whole step
 (controller, valves, pump, one factorisation, two solves) is generated as C with the rest of the
 rollout, SUBSTEPS steps of dt / SUBSTEPS per control step. CVODES was
 the other candidate: it is variable-step and error-controlled, but runs outside generated
@@ -441,8 +445,11 @@ def _step(plant: _Plant, substeps: int) -> Any:
     def rate(state: Any) -> Any:
         return rate_of(state, held, payload, tip, soil, *numbers)
 
+    arm = jacobian_of(x, held, payload, tip, soil, *numbers)[4:8, :]  # module docstring
+
     def jacobian(state: Any) -> Any:
-        return jacobian_of(state, held, payload, tip, soil, *numbers)
+        j = jacobian_of(state, held, payload, tip, soil, *numbers)
+        return ca.vertcat(j[:4, :], arm, j[8:, :])
 
     def observe(state: Any) -> Any:
         return observe_of(state, *numbers)
@@ -534,7 +541,7 @@ def build_hydraulic_engine(
         "hydraulic",
         _key(model, substeps),
         compiler,
-        ("-O1",),
+        ("-O1", "-fno-math-errno"),  # sqrt as one instruction (no errno is read): 10 % faster
         cache,
     )
     return HydraulicEngine(Functions(loaded, True, [library], numbers), circuit, model)

@@ -64,7 +64,7 @@ def orifice(circuit: Circuit, area: SX, dp: SX) -> SX:
     of MathWorks' Simscape documentation, Orifice with Variable Area Slot block, with its
     minimum pressure for turbulent flow p_Cr; p_r here is our choice."""
     scale = orifice_scale(circuit.discharge, circuit.density, ca.sqrt)
-    return scale * area * dp / (dp**2 + REGULARISATION**2) ** 0.25
+    return scale * area * dp / ca.sqrt(ca.sqrt(dp**2 + REGULARISATION**2))  # not pow: 4x slower
 
 
 def _ramp(p: SX) -> SX:
