@@ -48,7 +48,7 @@ class Runner:
         dashboard: bool = False,
         serial: bool = False,
     ) -> None:
-        self.workers = workers or os.cpu_count() or 1
+        self.workers = 1 if serial else workers or os.cpu_count() or 1
         self.scheduler, self.dashboard, self.serial = scheduler, dashboard, serial
         self.client: Any = None
         self.cluster: Any = None
