@@ -259,21 +259,19 @@ def _weigh_arguments(parser: argparse.ArgumentParser) -> None:
     options.output(parser)
 
 
-def _one_log(args: argparse.Namespace) -> Path | None:
-    """The log of a one-log run, or None for a fleet (module docstring of studies.fleet)."""
+def _fleet_logs(args: argparse.Namespace) -> list[Path] | None:
+    """The logs of a fleet (module docstring of studies.fleet), or None for one log file."""
     from excavator.io.log_files import expand_logs
 
     logs = expand_logs(args.log)
-    one = len(args.log) == 1 and logs == args.log
-    if one:
-        return logs[0]
+    if logs == args.log and len(logs) == 1:
+        return None
     if args.output is None or args.output.suffix != ".parquet":
         raise ExcavatorError(f"{len(logs)} logs are a fleet: its rows go to --output FILE.parquet")
-    args.logs = logs
-    return None
+    return logs
 
 
-def _fleet(args: argparse.Namespace, outputs: Outputs, command: str) -> Failures:
+def _fleet(args: argparse.Namespace, outputs: Outputs, command: str, logs: list[Path]) -> Failures:
     """Every log of a fleet as a task on the runner, its rows to one Parquet file."""
     from excavator.cli.studies import runner_of
 
@@ -286,22 +284,23 @@ def _fleet(args: argparse.Namespace, outputs: Outputs, command: str) -> Failures
     task = weigh_log if command == "weigh" else tip_force_log
     per_log: dict[Path, list[dict[str, Any]]] = {}
     with runner_of(args) as runner:
-        for rows in runner.run(task, fleet, args.logs):
+        for rows in runner.run(task, fleet, logs):
             per_log[Path(rows[0]["log"])] = rows
-    rows = [row for log in args.logs for row in per_log[log]]
+    rows = [row for log in logs for row in per_log[log]]
     pq.write_table(fleet_table(command, rows), outputs.open_binary(args.output))
     failed = sum(1 for row in rows if row["reason"])
-    say(f"{len(args.logs)} logs, {len(rows) - failed} cycles, {failed} logs with a reason")
+    say(f"{len(logs)} logs, {len(rows) - failed} cycles, {failed} logs with a reason")
     return []
 
 
 def weigh(args: argparse.Namespace, outputs: Outputs) -> Failures:
-    log_path = _one_log(args)
-    if log_path is None:
-        return _fleet(args, outputs, "weigh")
+    logs = _fleet_logs(args)
+    if logs is not None:
+        return _fleet(args, outputs, "weigh", logs)
     from excavator.io.reports import weighing_report
     from excavator.studies.fleet import Fleet, weigh_log
 
+    log_path = args.log[0]
     rows = weigh_log(Fleet(args.params, args.fit, args.map), log_path)
     if rows[0]["reason"]:
         raise ExcavatorError(rows[0]["reason"])
@@ -329,9 +328,9 @@ def _tip_force_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def tip_force(args: argparse.Namespace, outputs: Outputs) -> Failures:
-    log_path = _one_log(args)
-    if log_path is None:
-        return _fleet(args, outputs, "tip-force")
+    logs = _fleet_logs(args)
+    if logs is not None:
+        return _fleet(args, outputs, "tip-force", logs)
     import numpy as np
 
     from excavator.dynamics.model import load_model
@@ -342,7 +341,7 @@ def tip_force(args: argparse.Namespace, outputs: Outputs) -> Failures:
 
     model = load_model(args.params, "none")
     fit = None if args.fit is None else read_fit(args.fit, model)
-    log = read_log(log_path, model.params, args.map)
+    log = read_log(args.log[0], model.params, args.map)
     force = tip_forces(model, log, args.payload_mass, fit)
     table = np.column_stack([log.t, force, log.trusted.astype(float)])
     return write_text(outputs, args, tip_force_report(table, args.format))

@@ -34,7 +34,16 @@ from excavator.frozen import Frozen
 from excavator.machine.csv_files import checked_columns, read_table
 from excavator.machine.parameters import Parameters
 
-__all__ = ["LOG_COLUMNS", "RATE_SIGMA", "Log", "flat_columns", "load_log", "log_of", "log_text"]
+__all__ = [
+    "LOG_COLUMNS",
+    "RATE_SIGMA",
+    "Log",
+    "columns_log",
+    "flat_columns",
+    "load_log",
+    "log_of",
+    "log_text",
+]
 
 LOG_COLUMNS = (
     "t",
@@ -63,6 +72,8 @@ MAX_LOG_BYTES = 256 * 2**20
 BYTES_PER_ROW = 4096
 """Memory (bytes) one row of a log takes while it is read and fitted: an estimate, rounded up
 (its values as Python floats, then the regressor's 4 x 52 rows)."""
+MIN_ROWS = 20
+"""Samples a log has at least."""
 MAX_PRESSURE = 1e9
 """Largest |pressure| (Pa) a log may hold: 10 000 bar."""
 
@@ -154,16 +165,20 @@ def load_log(path: Path, params: Parameters) -> Log:
         RANGES,
         max_bytes=MAX_LOG_BYTES,
         bytes_per_row=BYTES_PER_ROW,
-        min_rows=20,
+        min_rows=MIN_ROWS,
         increasing="t",
     )
     return log_of({name: table.column(name) for name in table.header}, params, path)
 
 
+def columns_log(column: dict[str, np.ndarray], params: Parameters, path: Path | str) -> Log:
+    """The Log of columns read from another format than CSV (Parquet, MCAP), checked first by
+    the CSV reader's rules (``checked_columns``), then as ``log_of`` checks any."""
+    return log_of(checked_columns(path, column, LOG_COLUMNS, RANGES, MIN_ROWS, "log"), params, path)
+
+
 def log_of(column: dict[str, np.ndarray], params: Parameters, path: Path | str = "log") -> Log:
-    """The Log of columns by name (each (N,)), checked as ``load_log`` checks a file's
-    (``checked_columns``: the reader's rules, for columns of another format)."""
-    column = checked_columns(path, column, LOG_COLUMNS, RANGES, min_rows=20)
+    """The Log of columns by name (each (N,)), checked as ``load_log`` checks a file's."""
 
     def four(name: str) -> np.ndarray:
         return np.column_stack([column[f"{name}{k}"] for k in range(1, 5)])

@@ -1,6 +1,6 @@
 """Machine logs in the formats machines record: our CSV, Parquet with the same columns, and
 ROS 2 MCAP files read as they are recorded, all through the one reader's rules
-(``excavator.machine.csv_files``, ``excavator.identification.logs.log_of``).
+(``excavator.machine.csv_files``, ``excavator.identification.logs.columns_log``).
 
 An MCAP log needs a mapping file (safe YAML, ``excavator-log-map/1``) that names the topics,
 the joints and the fields, with units::
@@ -43,8 +43,8 @@ from excavator.identification.logs import (
     LOG_COLUMNS,
     MAX_LOG_BYTES,
     Log,
+    columns_log,
     load_log,
-    log_of,
 )
 from excavator.machine.parameters import Parameters
 from excavator.machine.text import read_text, short
@@ -86,11 +86,11 @@ def read_log(path: Path, params: Parameters, mapping: Path | None = None) -> Log
     """The Log of a CSV, Parquet or MCAP (with its ``mapping``) file: one line for anything
     wrong, naming the file."""
     if path.suffix == ".parquet":
-        return log_of(_parquet_columns(path), params, path)
+        return columns_log(_parquet_columns(path), params, path)
     if path.suffix == ".mcap":
         if mapping is None:
             raise ExcavatorError(f"{path}: an MCAP log needs --map, the file naming its topics")
-        return log_of(_mcap_columns(path, _read_map(mapping)), params, path)
+        return columns_log(_mcap_columns(path, _read_map(mapping)), params, path)
     return load_log(path, params)
 
 

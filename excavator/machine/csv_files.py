@@ -152,15 +152,17 @@ def checked_columns(
     required: Sequence[str],
     ranges: Mapping[str, tuple[float, float]],
     min_rows: int = 1,
+    what: str = "table",
 ) -> dict[str, np.ndarray]:
-    """Columns read from another format (Parquet, MCAP) checked by the same rules and in the
-    same words as ``read_table``'s: the ``required`` names, no unknown one, equal lengths of
-    at least ``min_rows``, finite values within ``ranges``; "row" in place of "line"."""
+    """Columns of a ``what`` read from another format (Parquet, MCAP) checked by the same
+    rules and in the same words as ``read_table``'s: the ``required`` names, no unknown one,
+    equal lengths of at least ``min_rows``, finite values within ``ranges``; "row" in place of
+    "line"."""
     _names(str(path), list(columns), required, ranges)
     out = {name: np.asarray(values, dtype=float) for name, values in columns.items()}
     lengths = {len(v) for v in out.values()}
     if len(lengths) != 1 or min(lengths) < min_rows:
-        raise ExcavatorError(f"{path}: {min(lengths)} rows: a log needs at least {min_rows}")
+        raise ExcavatorError(f"{path}: {min(lengths)} rows: a {what} needs at least {min_rows}")
     for name, values in out.items():
         low, high = ranges[name]
         bad = ~np.isfinite(values) | (values < low) | (values > high)

@@ -24,18 +24,20 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from excavator.errors import ExcavatorError
 
 if TYPE_CHECKING:
+    from excavator.analysis.operation import Operation
     from excavator.dynamics.model import ExcavatorModel
     from excavator.machine.parameters import Parameters
     from excavator.studies.design import Study
 
-__all__ = ["OUTPUTS", "Output", "evaluate", "output_columns"]
+__all__ = ["OUTPUTS", "Output", "Variant", "evaluate", "output_columns"]
 
 CYLINDERS = ("swing", "boom", "stick", "bucket")
 LIFT_RADIUS, LIFT_HEIGHT = 3.0, 0.0
@@ -45,67 +47,85 @@ RETIMING_GRID = 3001
 SOIL = "sandy-loam"
 
 
+class Variant:
+    """One variant's parameters, and what its outputs share, each made on first use: its
+    model (rated payload) and the move operation of eq. 33 on it."""
+
+    def __init__(self, params: Parameters) -> None:
+        self.params = params
+
+    @cached_property
+    def model(self) -> ExcavatorModel:
+        from excavator.dynamics.model import load_model
+
+        return load_model(self.params)
+
+    @cached_property
+    def move(self) -> Operation:
+        from excavator.analysis.operation import move_operation
+
+        return move_operation(self.model)
+
+
 @dataclass(frozen=True)
 class Output:
-    """An output: its ``columns`` and what computes them of a model (rated payload), or of
-    the parameters alone where ``model`` is False."""
+    """An output: its ``columns`` and what computes them of a Variant."""
 
     columns: tuple[str, ...]
-    compute: Callable[[Any], list[float]]
-    model: bool = True
+    compute: Callable[[Variant], list[float]]
 
 
-def _digging(params: Parameters) -> list[float]:
+def _digging(variant: Variant) -> list[float]:
     from excavator.analysis.digging import digging_forces
 
-    forces = digging_forces(params)
+    forces = digging_forces(variant.params)
     return [forces.bucket_breakout, forces.arm_tearout]
 
 
-def _move_forces(model: ExcavatorModel) -> list[float]:
-    from excavator.analysis.operation import move_operation
+def _move_forces(variant: Variant) -> list[float]:
     from excavator.hydraulics.circuit import duty
 
-    op = move_operation(model)
-    pressure = duty(model.params, op.force, op.rate).pressure
+    op = variant.move
+    pressure = duty(variant.params, op.force, op.rate).pressure
     return [*np.abs(op.force).max(axis=0), *np.nanmax(pressure, axis=0)]
 
 
-def _rated_lift(model: ExcavatorModel) -> list[float]:
+def _rated_lift(variant: Variant) -> list[float]:
     from excavator.analysis.lift_chart import lift_chart
 
-    chart = lift_chart(model, np.array([LIFT_RADIUS]), np.array([LIFT_HEIGHT]))
+    chart = lift_chart(variant.model, np.array([LIFT_RADIUS]), np.array([LIFT_HEIGHT]))
     rated = chart.rated[:, 0, 0]
     if np.isnan(rated).all():
         raise ExcavatorError(f"the bucket pin cannot reach {LIFT_RADIUS:g} m, {LIFT_HEIGHT:g} m")
     return [float(np.nanmin(rated))]
 
 
-def _stability(model: ExcavatorModel) -> list[float]:
-    from excavator.analysis.operation import move_operation
+def _stability(variant: Variant) -> list[float]:
     from excavator.analysis.stability import stability
     from excavator.dynamics.whole_machine import whole_machine
 
-    op = move_operation(model)
-    return [float(stability(whole_machine(model), op.q, op.qd, op.qdd).margin.min())]
+    op = variant.move
+    return [float(stability(whole_machine(variant.model), op.q, op.qd, op.qdd).margin.min())]
 
 
-def _hydraulic_move(model: ExcavatorModel) -> list[float]:
+def _hydraulic_move(variant: Variant) -> list[float]:
     from excavator.analysis.actuation import hydraulic_simulation, ledger
     from excavator.hydraulics.circuit import circuit_of
 
+    model = variant.model
     sim = hydraulic_simulation(model, HYDRAULIC_DT, HYDRAULIC_DURATION)
     late = sim.column("t") >= 1.0
     shaft = ledger(sim, circuit_of(model.params).pump_efficiency).shaft
     return [float(sim.column("error")[late].max()), shaft]
 
 
-def _dig_cycle(model: ExcavatorModel) -> list[float]:
+def _dig_cycle(variant: Variant) -> list[float]:
     from excavator.analysis.cycle import dig_cycle
     from excavator.hydraulics.circuit import duty
     from excavator.io.cycles import cycle_summary
     from excavator.machine.soils import load_soils
 
+    model = variant.model
     soil = load_soils()[SOIL]
     run = dig_cycle(model.with_payload(0.0), soil)
     load = duty(model.params, run.operation.force, run.operation.rate)
@@ -113,14 +133,15 @@ def _dig_cycle(model: ExcavatorModel) -> list[float]:
     return [summary.time, summary.energy]
 
 
-def _retimed(model: ExcavatorModel) -> list[float]:
+def _retimed(variant: Variant) -> list[float]:
     from excavator.analysis.retiming import Limits, move_joint_path, retime
 
+    model = variant.model
     return [retime(model, move_joint_path(model), Limits(), RETIMING_GRID).duration]
 
 
 OUTPUTS = {
-    "digging": Output(("bucket_breakout_N", "arm_tearout_N"), _digging, model=False),
+    "digging": Output(("bucket_breakout_N", "arm_tearout_N"), _digging),
     "move_forces": Output(
         (*(f"peak_force_{c}_N" for c in CYLINDERS), *(f"peak_pressure_{c}_Pa" for c in CYLINDERS)),
         _move_forces,
@@ -142,18 +163,11 @@ def output_columns(names: tuple[str, ...]) -> list[str]:
 def evaluate(study: Study, values: np.ndarray) -> tuple[list[float], str]:
     """The outputs of the variant ``values`` (one per parameter) and its reason: ("" and
     every output) or (a one-line reason and NaNs)."""
-    from excavator.dynamics.model import load_model
     from excavator.machine.parameters import parameters_from
 
     try:
-        params = parameters_from(study.variant(values), study.machine)
-        model = None
-        row: list[float] = []
-        for name in study.outputs:
-            output = OUTPUTS[name]
-            if output.model and model is None:
-                model = load_model(params)
-            row.extend(float(v) for v in output.compute(model if output.model else params))
+        variant = Variant(parameters_from(study.variant(values), study.machine))
+        row = [float(v) for name in study.outputs for v in OUTPUTS[name].compute(variant)]
         return row, ""
     except ExcavatorError as error:
         reason = str(error).removeprefix(f"{study.machine}: ").splitlines()[0]

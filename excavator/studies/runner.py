@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable, Iterable, Iterator
+from itertools import islice
 from types import TracebackType
 from typing import Any
 
@@ -108,9 +109,6 @@ class Runner:
         if self.cluster is not None:
             self.cluster.close()
 
-    def dashboard_link(self) -> str | None:
-        return None if self.client is None or not self.dashboard else self.client.dashboard_link
-
     def run(self, task: Callable[..., Any], shared: Any, items: Iterable[Any]) -> Iterator[Any]:
         """``task(shared, item)`` of each item, as each finishes (in any order on Dask, in
         order when serial); ``shared`` is sent to each worker once."""
@@ -124,20 +122,11 @@ class Runner:
         sent = self.client.scatter(shared, broadcast=True, hash=False)
         pending = iter(items)
         window = as_completed()
-        for item in _take(pending, WINDOW * self.workers):
+        for item in islice(pending, WINDOW * self.workers):
             window.add(self.client.submit(task, sent, item, pure=False))
         for future in window:
             result = future.result()
             future.release()
-            for item in _take(pending, 1):
+            for item in islice(pending, 1):
                 window.add(self.client.submit(task, sent, item, pure=False))
             yield result
-
-
-def _take(items: Iterator[Any], count: int) -> list[Any]:
-    out = []
-    for item in items:
-        out.append(item)
-        if len(out) == count:
-            break
-    return out
