@@ -36,8 +36,18 @@ CASES = [
     ("engine", ["simulate", "--batch", "2", "--duration", "0.01", "--output", "b.txt"], "b.txt"),
     ("engine", ["plot", "--actuation", "hydraulic", "--output", "figures"], "figures"),
     ("identify", ["identify", "log.csv", "--consistent"], "log.csv"),
+    ("scale", ["sweep", "digging", "--output", "study"], "study"),
+    ("scale", ["sweep", "digging", "--output", "study", "--serial"], "study"),
+    ("scale", ["weigh", "a.csv", "b.csv", "--fit", "f.json", "--output", "f.parquet"], "f.parquet"),
+    ("scale", ["weigh", "log.parquet", "--fit", "fit.json"], "log.parquet"),
+    ("scale", ["tip-force", "log.mcap", "--map", "map.yaml"], "log.mcap"),
 ]
-MODULES = {"plot": ("matplotlib",), "engine": ("casadi",), "identify": ("cvxpy", "clarabel")}
+MODULES = {
+    "plot": ("matplotlib",),
+    "engine": ("casadi",),
+    "identify": ("cvxpy", "clarabel"),
+    "scale": ("distributed", "dask", "pyarrow", "mcap", "mcap_ros2"),
+}
 
 
 @pytest.mark.parametrize(

@@ -260,10 +260,17 @@ def _weigh_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _fleet_logs(args: argparse.Namespace) -> list[Path] | None:
-    """The logs of a fleet (module docstring of studies.fleet), or None for one log file."""
+    """The logs of a fleet (module docstring of studies.fleet), or None for one log file;
+    one line where a Parquet or MCAP log's extra is missing."""
     from excavator.io.log_files import expand_logs
 
     logs = expand_logs(args.log)
+    for suffix, module, what in (
+        (".parquet", "pyarrow", "a Parquet"),
+        (".mcap", "mcap_ros2", "an MCAP"),
+    ):
+        if any(log.suffix == suffix for log in logs):
+            need_extra(module, "scale", f"{what} log")
     if logs == args.log and len(logs) == 1:
         return None
     if args.output is None or args.output.suffix != ".parquet":
